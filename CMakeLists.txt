@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.25)
+
+project(floe
+  VERSION 0.1.0
+  DESCRIPTION "Header-only bonded-particle DEM library"
+  LANGUAGES CXX)
+
+# Developer targets and install rules default to ON only for a top-level
+# build, so a parent project that uses add_subdirectory() gets just the
+# library target unless it asks for more.
+option(FLOE_BUILD_TESTS "Build the floe test suite" ${PROJECT_IS_TOP_LEVEL})
+option(FLOE_BUILD_EXAMPLES "Build the floe examples" ${PROJECT_IS_TOP_LEVEL})
+option(FLOE_BUILD_BENCH "Build the floe benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(FLOE_INSTALL "Generate the floe install and package rules" ${PROJECT_IS_TOP_LEVEL})
+option(FLOE_WARNINGS_AS_ERRORS "Treat warnings as errors in floe's own tests, examples and benchmarks" OFF)
+
+# Needed for CMAKE_INSTALL_INCLUDEDIR in the install interface below.
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+
+# --- The library -------------------------------------------------------------
+add_library(floe_floe INTERFACE)
+add_library(floe::floe ALIAS floe_floe)
+# Installed/exported as floe::floe, matching the alias used in-tree.
+set_target_properties(floe_floe PROPERTIES EXPORT_NAME floe)
+target_include_directories(floe_floe INTERFACE
+  "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>"
+  "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+target_compile_features(floe_floe INTERFACE cxx_std_20)
+target_link_libraries(floe_floe INTERFACE Eigen3::Eigen fmt::fmt)
+
+# --- Warnings for floe's own translation units -----------------------------
+# Kept off floe::floe so consumers never inherit our warning flags; this target
+# is not installed or exported.
+if(FLOE_BUILD_TESTS OR FLOE_BUILD_EXAMPLES OR FLOE_BUILD_BENCH)
+  add_library(floe_warnings INTERFACE)
+  if(MSVC)
+    target_compile_options(floe_warnings INTERFACE /W4)
+    if(FLOE_WARNINGS_AS_ERRORS)
+      target_compile_options(floe_warnings INTERFACE /WX)
+    endif()
+  else()
+    target_compile_options(floe_warnings INTERFACE -Wall -Wextra -Wpedantic)
+    if(FLOE_WARNINGS_AS_ERRORS)
+      target_compile_options(floe_warnings INTERFACE -Werror)
+    endif()
+  endif()
+endif()
+
+# --- Install / package -------------------------------------------------------
+if(FLOE_INSTALL)
+  include(cmake/install-rules.cmake)
+endif()
+
+# --- Developer subdirectories ------------------------------------------------
+# enable_testing() must run in this directory for ctest to see tests added in
+# tests/ and bench/ (bench.smoke).
+if(FLOE_BUILD_TESTS)
+  enable_testing()
+  if(EXISTS "${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt")
+    add_subdirectory(tests)
+  endif()
+endif()
+
+if(FLOE_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt")
+  add_subdirectory(examples)
+endif()
+
+if(FLOE_BUILD_BENCH AND EXISTS "${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt")
+  add_subdirectory(bench)
+endif()

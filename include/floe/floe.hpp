@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: MIT
+/// @file
+/// Umbrella header: everything in floe but io/ (which needs fmt).
+#pragma once
+
+#include <floe/version.hpp>
+
+#include <floe/core/disk2d.hpp>
+#include <floe/core/error.hpp>
+#include <floe/core/material.hpp>
+#include <floe/core/model.hpp>
+#include <floe/core/motion.hpp>
+#include <floe/core/sphere3d.hpp>
+
+#include <floe/bond/no_bond.hpp>
+#include <floe/contact/hertz.hpp>
+#include <floe/contact/hooke.hpp>
+#include <floe/contact/no_contact.hpp>
+#include <floe/integrate/symplectic_euler.hpp>
+#include <floe/integrate/velocity_verlet.hpp>
+
+#include <floe/measure/energy.hpp>
+#include <floe/scene/granular_box.hpp>
+#include <floe/simulation.hpp>

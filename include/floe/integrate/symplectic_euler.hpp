@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: MIT
+/// @file
+/// Symplectic (semi-implicit) Euler, first order, one force evaluation and one pass less over
+/// the velocities than velocity Verlet:
+///
+///   v_{n+1} = v_n + dt F(x_n) / m,   x_{n+1} = x_n + dt v_{n+1}
+///
+/// Velocity-dependent forces at step n+1 see v_{n+1}.
+#pragma once
+
+#include <floe/concepts/integrator.hpp>
+#include <floe/integrate/velocity_verlet.hpp>
+
+namespace floe::integrate {
+
+struct symplectic_euler {
+    static constexpr int order = 1;
+
+    template <class Dim>
+    static void before_force(particle_store<Dim>& p, typename Dim::scalar dt) noexcept {
+        detail::kick(p, dt);
+        detail::drift(p, dt);
+    }
+    template <class Dim>
+    static void after_force(particle_store<Dim>&, typename Dim::scalar) noexcept {}
+};
+
+static_assert(Integrator<symplectic_euler, disk2d<double>>);
+static_assert(Integrator<symplectic_euler, sphere3d<float>>);
+
+} // namespace floe::integrate

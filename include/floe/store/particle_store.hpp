@@ -1,0 +1,213 @@
+// SPDX-License-Identifier: MIT
+/// @file
+/// Structure-of-arrays particle store: one contiguous array per scalar field.
+///
+/// Hot state per particle, double 2D: position, velocity, force (2 x 3 x 8 B), angle, angular
+/// velocity, torque (3 x 8 B), radius, inverse mass, inverse inertia (3 x 8 B): 96 B. 3D: 200 B.
+/// Cold state: mass, inertia, stable id, material index, motion flag.
+///
+/// Fixed and driven particles keep their true mass and inertia, but their *effective* inverse
+/// mass and inertia are zero, so the integrators need no branch: a kick by a force changes
+/// nothing, and the drift moves them at their prescribed velocity.
+///
+/// Spans handed out by the accessors go stale when a particle is added (the arrays may
+/// reallocate); take them again after `add`.
+#pragma once
+
+#include <floe/core/error.hpp>
+#include <floe/core/material.hpp>
+#include <floe/core/motion.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace floe {
+
+/// What a new particle is made of and how it starts.
+template <class Dim>
+struct particle_spec {
+    using S = typename Dim::scalar;
+    typename Dim::vector position = Dim::vector::Zero();
+    typename Dim::vector velocity = Dim::vector::Zero();
+    typename Dim::angular angular_velocity = Dim::angular::Zero();
+    S radius = S(0);                 ///< r, m
+    std::uint16_t material = 0;      ///< index into the store's material table
+    floe::motion motion = floe::motion::free;
+};
+
+/// Stable identifier of a particle: survives reordering of the arrays.
+using particle_id = std::uint32_t;
+
+template <class Dim>
+class particle_store {
+public:
+    using S = typename Dim::scalar;
+    using vector = typename Dim::vector;
+    using angular = typename Dim::angular;
+    static constexpr int D = Dim::dim;
+    static constexpr int R = Dim::rot_dim;
+    static constexpr int Q = Dim::orient_dim;
+
+    explicit particle_store(Dim dim) : dim_(dim) {}
+
+    /// Adds a material and returns its index. Throws `floe::invalid_argument` on bad values.
+    std::uint16_t add_material(const material<S>& m) {
+        m.validate();
+        if (materials_.size() >= std::numeric_limits<std::uint16_t>::max())
+            throw invalid_argument("too many materials");
+        materials_.push_back(m);
+        return static_cast<std::uint16_t>(materials_.size() - 1);
+    }
+    [[nodiscard]] const std::vector<material<S>>& materials() const noexcept { return materials_; }
+
+    /// Adds a particle and returns its stable id. Throws `floe::invalid_argument` naming the
+    /// field for a non-positive or non-finite radius, a non-finite position or velocity, or an
+    /// unknown material.
+    particle_id add(const particle_spec<Dim>& p) {
+        detail::require_positive("radius", p.radius);
+        for (int k = 0; k < D; ++k) {
+            detail::require_finite("position", p.position[k]);
+            detail::require_finite("velocity", p.velocity[k]);
+        }
+        for (int k = 0; k < R; ++k) detail::require_finite("angular_velocity", p.angular_velocity[k]);
+        if (p.material >= materials_.size())
+            throw invalid_argument("material index " + std::to_string(p.material) +
+                                   " is unknown (add_material first; " +
+                                   std::to_string(materials_.size()) + " defined)");
+        if (p.motion != motion::free && p.motion != motion::fixed && p.motion != motion::driven)
+            throw invalid_argument("motion flag is unknown");
+        const S m = dim_.mass(materials_[p.material].density, p.radius);
+        const S inertia = Dim::inertia(m, p.radius);
+        detail::require_positive("mass", m);
+
+        for (int k = 0; k < D; ++k) {
+            x_[k].push_back(p.position[k]);
+            v_[k].push_back(p.motion == motion::fixed ? S(0) : p.velocity[k]);
+            f_[k].push_back(S(0));
+        }
+        for (int k = 0; k < R; ++k) {
+            w_[k].push_back(p.motion == motion::fixed ? S(0) : p.angular_velocity[k]);
+            t_[k].push_back(S(0));
+        }
+        const auto q0 = Dim::identity_orientation();
+        for (int k = 0; k < Q; ++k) q_[k].push_back(q0[k]);
+        radius_.push_back(p.radius);
+        mass_.push_back(m);
+        inertia_.push_back(inertia);
+        inv_mass_.push_back(p.motion == motion::free ? S(1) / m : S(0));
+        inv_inertia_.push_back(p.motion == motion::free ? S(1) / inertia : S(0));
+        material_.push_back(p.material);
+        motion_.push_back(p.motion);
+        const auto id = static_cast<particle_id>(index_of_.size());
+        id_.push_back(id);
+        index_of_.push_back(static_cast<std::uint32_t>(radius_.size() - 1));
+        return id;
+    }
+
+    /// Changes how particle `i` (an index, not an id) moves. Fixing a particle zeroes its
+    /// velocities; driving keeps the current ones as the prescribed ones.
+    void set_motion(std::size_t i, motion m) {
+        motion_[i] = m;
+        inv_mass_[i] = m == motion::free ? S(1) / mass_[i] : S(0);
+        inv_inertia_[i] = m == motion::free ? S(1) / inertia_[i] : S(0);
+        if (m == motion::fixed) {
+            for (int k = 0; k < D; ++k) v_[k][i] = S(0);
+            for (int k = 0; k < R; ++k) w_[k][i] = S(0);
+        }
+    }
+
+    [[nodiscard]] std::size_t size() const noexcept { return radius_.size(); }
+    [[nodiscard]] bool empty() const noexcept { return radius_.empty(); }
+    [[nodiscard]] const Dim& dimension() const noexcept { return dim_; }
+
+    // --- per-component fields (spans go stale after add) -------------------------------
+    [[nodiscard]] std::span<S> x(int k) noexcept { return x_[k]; }
+    [[nodiscard]] std::span<const S> x(int k) const noexcept { return x_[k]; }
+    [[nodiscard]] std::span<S> v(int k) noexcept { return v_[k]; }
+    [[nodiscard]] std::span<const S> v(int k) const noexcept { return v_[k]; }
+    [[nodiscard]] std::span<S> f(int k) noexcept { return f_[k]; }
+    [[nodiscard]] std::span<const S> f(int k) const noexcept { return f_[k]; }
+    [[nodiscard]] std::span<S> omega(int k) noexcept { return w_[k]; }
+    [[nodiscard]] std::span<const S> omega(int k) const noexcept { return w_[k]; }
+    [[nodiscard]] std::span<S> torque(int k) noexcept { return t_[k]; }
+    [[nodiscard]] std::span<const S> torque(int k) const noexcept { return t_[k]; }
+    [[nodiscard]] std::span<S> orientation(int k) noexcept { return q_[k]; }
+    [[nodiscard]] std::span<const S> orientation(int k) const noexcept { return q_[k]; }
+    [[nodiscard]] std::span<const S> radius() const noexcept { return radius_; }
+    [[nodiscard]] std::span<const S> mass() const noexcept { return mass_; }
+    [[nodiscard]] std::span<const S> inertia() const noexcept { return inertia_; }
+    /// 1/m for free particles, 0 for fixed and driven ones.
+    [[nodiscard]] std::span<const S> inv_mass() const noexcept { return inv_mass_; }
+    /// 1/I for free particles, 0 for fixed and driven ones.
+    [[nodiscard]] std::span<const S> inv_inertia() const noexcept { return inv_inertia_; }
+    [[nodiscard]] std::span<const std::uint16_t> material_index() const noexcept { return material_; }
+    [[nodiscard]] std::span<const motion> motions() const noexcept { return motion_; }
+    [[nodiscard]] std::span<const particle_id> ids() const noexcept { return id_; }
+
+    /// Index of the particle with stable id `id`. Throws for an unknown id.
+    [[nodiscard]] std::size_t index_of(particle_id id) const {
+        if (id >= index_of_.size()) throw invalid_argument("unknown particle id " + std::to_string(id));
+        return index_of_[id];
+    }
+
+    // --- gathered views of one particle ------------------------------------------------
+    [[nodiscard]] vector position(std::size_t i) const noexcept { return gather<D>(x_, i); }
+    [[nodiscard]] vector velocity(std::size_t i) const noexcept { return gather<D>(v_, i); }
+    [[nodiscard]] vector force(std::size_t i) const noexcept { return gather<D>(f_, i); }
+    [[nodiscard]] angular angular_velocity(std::size_t i) const noexcept { return gather<R>(w_, i); }
+    [[nodiscard]] angular torque_of(std::size_t i) const noexcept { return gather<R>(t_, i); }
+    void set_position(std::size_t i, const vector& p) noexcept { scatter<D>(x_, i, p); }
+    /// For a driven particle this is its prescribed velocity.
+    void set_velocity(std::size_t i, const vector& u) noexcept { scatter<D>(v_, i, u); }
+    void set_angular_velocity(std::size_t i, const angular& u) noexcept { scatter<R>(w_, i, u); }
+
+    /// Sets every force and torque to zero.
+    void clear_forces() noexcept {
+        for (auto& c : f_) std::fill(c.begin(), c.end(), S(0));
+        for (auto& c : t_) std::fill(c.begin(), c.end(), S(0));
+    }
+
+    /// Largest radius, 0 for an empty store.
+    [[nodiscard]] S max_radius() const noexcept {
+        S r = S(0);
+        for (S v : radius_) r = std::max(r, v);
+        return r;
+    }
+    [[nodiscard]] S min_radius() const noexcept {
+        S r = std::numeric_limits<S>::infinity();
+        for (S v : radius_) r = std::min(r, v);
+        return radius_.empty() ? S(0) : r;
+    }
+
+private:
+    template <int N, class Arr>
+    static Eigen::Matrix<S, N, 1> gather(const Arr& a, std::size_t i) noexcept {
+        Eigen::Matrix<S, N, 1> out;
+        for (int k = 0; k < N; ++k) out[k] = a[k][i];
+        return out;
+    }
+    template <int N, class Arr, class V>
+    static void scatter(Arr& a, std::size_t i, const V& val) noexcept {
+        for (int k = 0; k < N; ++k) a[k][i] = val[k];
+    }
+
+    Dim dim_;
+    std::array<std::vector<S>, D> x_, v_, f_;
+    std::array<std::vector<S>, R> w_, t_;
+    std::array<std::vector<S>, Q> q_;
+    std::vector<S> radius_, mass_, inertia_, inv_mass_, inv_inertia_;
+    std::vector<std::uint16_t> material_;
+    std::vector<motion> motion_;
+    std::vector<particle_id> id_;
+    std::vector<std::uint32_t> index_of_;
+    std::vector<material<S>> materials_;
+};
+
+} // namespace floe
