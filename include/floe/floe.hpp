@@ -13,6 +13,7 @@
 #include <floe/core/sphere3d.hpp>
 
 #include <floe/bond/no_bond.hpp>
+#include <floe/bond/parallel_bond.hpp>
 #include <floe/contact/hertz.hpp>
 #include <floe/contact/hooke.hpp>
 #include <floe/contact/no_contact.hpp>

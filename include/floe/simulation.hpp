@@ -11,14 +11,18 @@
 /// Time is kept in double whatever the scalar, so float builds do not lose the clock.
 #pragma once
 
+#include <floe/bond/break_record.hpp>
 #include <floe/core/error.hpp>
 #include <floe/core/material.hpp>
 #include <floe/core/model.hpp>
+#include <floe/detail/bond_loop.hpp>
 #include <floe/detail/contact_loop.hpp>
 #include <floe/detail/stability.hpp>
 #include <floe/neighbor/verlet_list.hpp>
+#include <floe/store/bond_store.hpp>
 #include <floe/store/particle_store.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -45,6 +49,7 @@ public:
     using vector = typename dimension::vector;
     using store_type = particle_store<dimension>;
     using neighbor_list = neighbor::verlet_list<scalar, dimension::dim>;
+    using bond_store_type = bond_store<scalar, dimension::dim>;
     static constexpr int D = dimension::dim;
     static constexpr bool has_contacts = contact_law::enabled;
     static constexpr bool has_bonds = bond_law::enabled;
@@ -90,6 +95,93 @@ public:
         nl_.invalidate();
     }
 
+    // --- bonds -------------------------------------------------------------------------
+    /// Bonds particles `a` and `b` (stable ids) with the bond law's constants for their radii.
+    /// Returns the bond's index.
+    std::size_t add_bond(particle_id a, particle_id b)
+        requires(has_bonds)
+    {
+        auto i = static_cast<std::uint32_t>(store_.index_of(a));
+        auto j = static_cast<std::uint32_t>(store_.index_of(b));
+        if (i == j) throw invalid_argument("a bond needs two different particles (id " + std::to_string(a) + ")");
+        if (i > j) std::swap(i, j);
+        const vector d = store_.position(j) - store_.position(i);
+        const scalar dist = d.norm();
+        if (!(dist > scalar(0))) throw invalid_argument("bonded particles must not coincide");
+        std::array<scalar, 3> axis{0, 0, 0};
+        for (int k = 0; k < D; ++k) axis[std::size_t(k)] = d[k] / dist;
+        const auto r = store_.radius();
+        bonds_.add(i, j, bond_.constants(store_.dimension(), r[i], r[j]), axis);
+        refresh();
+        return bonds_.size() - 1;
+    }
+    /// Bonds every pair whose gap is at most `tolerance` times the sum of radii (touching
+    /// particles of a lattice). Returns the number of bonds made.
+    std::size_t bond_touching(scalar tolerance = scalar(1e-6))
+        requires(has_bonds)
+    {
+        detail::require_non_negative("bond tolerance", tolerance);
+        neighbor_list nl(scalar(2) * tolerance * store_.max_radius());
+        std::array<std::span<const scalar>, D> x;
+        for (int k = 0; k < D; ++k) x[k] = store_.x(k);
+        nl.build(x, store_.radius());
+        const auto off = nl.offsets();
+        const auto nb = nl.partners();
+        const auto rad = store_.radius();
+        const auto ids = store_.ids();
+        std::size_t made = 0;
+        for (std::size_t i = 0; i < store_.size(); ++i)
+            for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+                const std::size_t j = nb[k];
+                const scalar dist = (store_.position(j) - store_.position(i)).norm();
+                if (dist <= (rad[i] + rad[j]) * (scalar(1) + tolerance)) {
+                    add_bond(ids[i], ids[j]);
+                    ++made;
+                }
+            }
+        return made;
+    }
+    /// Whether overlapping bonded pairs also feel the contact law (default true: the parallel
+    /// bond acts beside the contact, as in the paper).
+    void set_contact_between_bonded(bool on) noexcept {
+        contact_between_bonded_ = on;
+        refresh();
+    }
+    [[nodiscard]] bool contact_between_bonded() const noexcept { return contact_between_bonded_; }
+    [[nodiscard]] const bond_store_type& bonds() const noexcept { return bonds_; }
+    [[nodiscard]] bond_store_type& bonds() noexcept { return bonds_; }
+    /// Every bond broken so far, in order.
+    [[nodiscard]] const std::vector<bond::break_record>& breaks() const noexcept { return breaks_; }
+
+    /// Strain energy stored in the intact bonds, J: F_n^2/(2 k_n S) + |F_t|^2/(2 k_t S)
+    /// + M_b^2/(2 k_n I) + M_tw^2/(2 k_t J).
+    [[nodiscard]] double bond_energy() const
+        requires(has_bonds)
+    {
+        double e = 0.0;
+        const auto alive = bonds_.alive();
+        for (std::size_t b = 0; b < bonds_.size(); ++b) {
+            if (!alive[b]) continue;
+            const double fn = bonds_.normal_force()[b];
+            double ft2 = 0.0, m2 = 0.0, mtw = 0.0;
+            for (int k = 0; k < bond_store_type::T; ++k) ft2 += double(bonds_.shear_force(k)[b]) * bonds_.shear_force(k)[b];
+            if constexpr (D == 2) {
+                m2 = double(bonds_.moment(0)[b]) * bonds_.moment(0)[b];
+            } else {
+                vector n, m;
+                for (int k = 0; k < 3; ++k) {
+                    n[k] = bonds_.axis(k)[b];
+                    m[k] = bonds_.moment(k)[b];
+                }
+                mtw = double(m.dot(n));
+                m2 = double(m.squaredNorm()) - mtw * mtw;
+            }
+            e += 0.5 * fn * fn / bonds_.kn_area()[b] + 0.5 * ft2 / bonds_.kt_area()[b] + 0.5 * m2 / bonds_.kn_inertia()[b];
+            if constexpr (D == 3) e += 0.5 * mtw * mtw / bonds_.kt_polar()[b];
+        }
+        return e;
+    }
+
     // --- time step ---------------------------------------------------------------------
     /// Stable limit of the time step for the current scene, s (+infinity when nothing
     /// interacts). See detail/stability.hpp.
@@ -99,6 +191,7 @@ public:
             prepare_neighbors();
             add_contact_stiffness();
         }
+        if constexpr (has_bonds) add_bond_stiffness();
         return rows_.critical_step();
     }
     /// Sets the time step, s. Throws `floe::invalid_argument` unless finite and positive, and
@@ -113,6 +206,7 @@ public:
                                              " s of this scene; use a smaller step or force it",
                                          dt, limit);
         }
+        rebase_clock();
         dt_ = dt;
     }
     /// Sets the time step to `fraction` of the critical one; returns it.
@@ -121,6 +215,7 @@ public:
         const double limit = critical_time_step();
         if (!std::isfinite(limit))
             throw invalid_argument("the scene has no interaction to derive a time step from; give it in seconds");
+        rebase_clock();
         dt_ = fraction * limit;
         return dt_;
     }
@@ -138,7 +233,7 @@ public:
             compute_forces(h);
             integrator::after_force(store_, h);
             ++steps_;
-            time_ = double(steps_) * dt_ + time_offset_;
+            time_ = clock_at(steps_);
         }
     }
     /// Simulated time, s.
@@ -175,6 +270,14 @@ public:
     }
 
 private:
+    /// Time at the end of step n under the current dt: counted from the last change of dt, so
+    /// the clock does not accumulate round-off step by step.
+    [[nodiscard]] double clock_at(std::uint64_t n) const noexcept { return time_offset_ + double(n - step_base_) * dt_; }
+    void rebase_clock() noexcept {
+        time_offset_ = time_;
+        step_base_ = steps_;
+    }
+
     void prepare_neighbors() {
         if (!skin_set_) {
             skin_ = scalar(0.2) * store_.max_radius();
@@ -183,7 +286,26 @@ private:
         }
         std::array<std::span<const scalar>, D> x;
         for (int k = 0; k < D; ++k) x[k] = store_.x(k);
-        if (nl_.update(x, store_.radius())) remap_history();
+        if (nl_.update(x, store_.radius(), store_.inv_mass())) {
+            remap_history();
+            if constexpr (has_bonds) map_bond_slots();
+        }
+    }
+
+    /// Finds each bond's neighbour-list slot and marks the slots whose contact is off.
+    void map_bond_slots() {
+        skip_.assign(contact_between_bonded_ ? 0 : nl_.pair_count(), 0);
+        const auto off = nl_.offsets();
+        const auto nb = nl_.partners();
+        const auto bi = bonds_.first();
+        const auto bj = bonds_.second();
+        auto slot = bonds_.slot();
+        for (std::size_t b = 0; b < bonds_.size(); ++b) {
+            const auto first = nb.begin() + off[bi[b]], last = nb.begin() + off[bi[b] + 1];
+            const auto it = std::lower_bound(first, last, bj[b]);
+            slot[b] = (it != last && *it == bj[b]) ? static_cast<std::uint32_t>(it - nb.begin()) : bond_store_type::npos;
+            if (!contact_between_bonded_ && bonds_.alive()[b] && slot[b] != bond_store_type::npos) skip_[slot[b]] = 1;
+        }
     }
 
     void remap_history() {
@@ -201,7 +323,12 @@ private:
         if constexpr (has_contacts) {
             prepare_neighbors();
             touching_ = detail::contact_forces(store_, contact_, nl_, xi_, std::span(moduli_),
-                                               store_.materials().size(), h);
+                                               store_.materials().size(), h, std::span<const std::uint8_t>(skip_));
+        }
+        if constexpr (has_bonds) {
+            detail::bond_forces(store_, bonds_, bond_, h, [&](std::size_t b, bond::break_mode mode, scalar sigma, scalar tau) {
+                record_break(b, mode, sigma, tau);
+            });
         }
         if (has_gravity_) {
             const auto im = store_.inv_mass();
@@ -240,22 +367,72 @@ private:
             }
     }
 
+    void record_break(std::size_t b, bond::break_mode mode, scalar sigma, scalar tau) {
+        const std::size_t i = bonds_.first()[b], j = bonds_.second()[b];
+        const auto r = store_.radius();
+        const vector c = (r[j] * store_.position(i) + r[i] * store_.position(j)) / (r[i] + r[j]);
+        std::array<double, 3> pos{0, 0, 0};
+        for (int k = 0; k < D; ++k) pos[std::size_t(k)] = double(c[k]);
+        // the step in progress is steps_ + 1; its end time is the break time
+        breaks_.push_back({clock_at(steps_ + 1), steps_ + 1, store_.ids()[i], store_.ids()[j], mode,
+                           double(sigma), double(tau), pos});
+        if constexpr (has_contacts)
+            if (!skip_.empty() && bonds_.slot()[b] != bond_store_type::npos) skip_[bonds_.slot()[b]] = 0;
+    }
+
+    void add_bond_stiffness() {
+        const auto bi = bonds_.first();
+        const auto bj = bonds_.second();
+        const auto alive = bonds_.alive();
+        const auto im = store_.inv_mass();
+        const auto ii = store_.inv_inertia();
+        const auto rad = store_.radius();
+        for (std::size_t b = 0; b < bonds_.size(); ++b) {
+            if (!alive[b]) continue;
+            const std::size_t i = bi[b], j = bj[b];
+            rows_.add_normal(i, j, bonds_.kn_area()[b], im[i], im[j]);
+            rows_.add_tangential(i, j, bonds_.kt_area()[b], im[i], im[j], rad[i], rad[j], ii[i], ii[j]);
+            rows_.add_rotational(i, j, std::max(bonds_.kn_inertia()[b], D == 3 ? bonds_.kt_polar()[b] : scalar(0)), ii[i], ii[j]);
+        }
+    }
+
     void add_contact_stiffness() {
         const auto off = nl_.offsets();
         const auto nb = nl_.partners();
         const auto rad = store_.radius();
         const auto im = store_.inv_mass();
         const auto ii = store_.inv_inertia();
+        rows_.begin_damped(contact_.damping_ratio());
         for (std::size_t i = 0; i < store_.size(); ++i)
             for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
                 const std::size_t j = nb[k];
                 const scalar dist = (store_.position(j) - store_.position(i)).norm();
                 const scalar delta = std::max(scalar(0), rad[i] + rad[j] - dist);
-                const scalar kref = contact_.reference_stiffness(props(i, j), delta);
-                rows_.add_normal(i, j, kref, im[i], im[j]);
-                rows_.add_tangential(i, j, kref, im[i], im[j], rad[i], rad[j], ii[i], ii[j]);
+                const auto kref = contact_.reference_stiffness(props(i, j), delta);
+                rows_.add_normal(i, j, kref.normal, im[i], im[j]);
+                if (kref.tangential > scalar(0))
+                    rows_.add_tangential(i, j, kref.tangential, im[i], im[j], rad[i], rad[j], ii[i], ii[j]);
             }
-        rows_.add_damping(contact_.damping_ratio());
+        // contacts that have not formed yet: a free particle with no pair in the list may still
+        // meet the lightest free particle of the scene, so its row gets one such contact
+        // (charged to it alone); particles with listed pairs are bounded by those
+        std::vector<std::uint8_t>& listed = listed_;
+        listed.assign(store_.size(), 0);
+        for (std::size_t i = 0; i < store_.size(); ++i)
+            for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) listed[i] = listed[nb[k]] = 1;
+        std::size_t light = store_.size();
+        for (std::size_t i = 0; i < store_.size(); ++i)
+            if (im[i] > scalar(0) && (light == store_.size() || im[i] > im[light])) light = i;
+        if (light < store_.size())
+            for (std::size_t i = 0; i < store_.size(); ++i) {
+                if (!(im[i] > scalar(0)) || listed[i] || store_.size() < 2) continue;
+                const auto kref = contact_.reference_stiffness(props(i, light), scalar(0));
+                rows_.add_normal(i, light, kref.normal, im[i], im[light], true);
+                if (kref.tangential > scalar(0))
+                    rows_.add_tangential(i, light, kref.tangential, im[i], im[light], rad[i], rad[light], ii[i],
+                                         ii[light], true);
+            }
+        rows_.end_damped();
     }
 
     store_type store_;
@@ -264,6 +441,10 @@ private:
     neighbor_list nl_;
     std::vector<pair_moduli<scalar>> moduli_;
     std::array<std::vector<scalar>, D> xi_, xi_old_;
+    bond_store_type bonds_;
+    std::vector<bond::break_record> breaks_;
+    std::vector<std::uint8_t> skip_, listed_;
+    bool contact_between_bonded_ = true;
     detail::stiffness_rows<scalar> rows_;
     vector gravity_ = vector::Zero();
     bool has_gravity_ = false;
@@ -274,6 +455,7 @@ private:
     double time_ = 0.0;
     double time_offset_ = 0.0;
     std::uint64_t steps_ = 0;
+    std::uint64_t step_base_ = 0;
     std::size_t touching_ = 0;
 };
 

@@ -26,7 +26,7 @@ concept active_contact_law =
         // Coulomb coefficient mu
         { law.template friction<typename Dim::scalar>() } noexcept -> std::same_as<typename Dim::scalar>;
         // the stiffest the pair may get soon (time-step estimate), at least the current one
-        { law.reference_stiffness(p, delta) } noexcept -> std::same_as<typename Dim::scalar>;
+        { law.reference_stiffness(p, delta) } noexcept -> std::same_as<contact::stiffness_bound<typename Dim::scalar>>;
         // damping ratio of the linearised contact (it lowers the stable time step)
         { law.damping_ratio() } noexcept -> std::convertible_to<double>;
     };

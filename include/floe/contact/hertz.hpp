@@ -62,22 +62,23 @@ struct hertz {
     template <class S>
     [[nodiscard]] S friction() const noexcept { return static_cast<S>(p_.friction); }
 
-    /// Largest of normal and tangential tangent stiffness at the reference overlap, N/m.
+    /// Tangent normal stiffness S_n and Mindlin k_t at the larger of the current overlap and the
+    /// reference impact's, N/m.
     template <class S>
-    [[nodiscard]] S reference_stiffness(const pair_props<S>& p, S current_overlap) const noexcept {
+    [[nodiscard]] stiffness_bound<S> reference_stiffness(const pair_props<S>& p, S current_overlap) const noexcept {
         const S v = static_cast<S>(p_.impact_velocity);
         const S dmax = std::pow(S(15) * p.m_eff * v * v / (S(16) * p.e_eff * std::sqrt(p.r_eff)), S(0.4));
         const S a = std::sqrt(p.r_eff * std::max(dmax, current_overlap));
-        return std::max(S(2) * p.e_eff, S(8) * p.g_eff) * a;
+        return {S(2) * p.e_eff * a, S(8) * p.g_eff * a};
     }
 
-    /// Damping ratio of the linearised contact, gamma / (2 sqrt(S m*)) = sqrt(5/6) zeta.
     /// Elastic energy of the normal spring, (8/15) E* sqrt(R*) delta^(5/2), J.
     template <class S>
     [[nodiscard]] S normal_energy(S delta, const pair_props<S>& p) const noexcept {
         return S(8) / S(15) * p.e_eff * std::sqrt(p.r_eff) * delta * delta * std::sqrt(delta);
     }
 
+    /// Damping ratio of the linearised contact, gamma / (2 sqrt(S m*)) = sqrt(5/6) zeta.
     [[nodiscard]] double damping_ratio() const noexcept { return 0.5 * c_; }
 
 private:
@@ -88,5 +89,6 @@ private:
 static_assert(ContactLaw<hertz, disk2d<double>>);
 static_assert(ContactLaw<hertz, disk2d<float>>);
 static_assert(ContactLaw<hertz, sphere3d<double>>);
+static_assert(ContactLaw<hertz, sphere3d<float>>);
 
 } // namespace floe::contact

@@ -13,6 +13,7 @@
 /// a characteristic impact velocity V as LIGGGHTS does:
 ///   k_n = (16/15) sqrt(R*) E* (15 m* V^2 / (16 sqrt(R*) E*))^(1/5).
 /// Head-on: contact time pi / sqrt(k_n/m* - (gamma_n / 2m*)^2), restitution exactly e.
+/// The material-derived k_n costs a pow() per pair and step; give `stiffness` where speed counts.
 #pragma once
 
 #include <floe/concepts/contact_law.hpp>
@@ -70,10 +71,11 @@ struct hooke {
     template <class S>
     [[nodiscard]] S friction() const noexcept { return static_cast<S>(p_.friction); }
 
+    /// k_n and k_t (constant), N/m.
     template <class S>
-    [[nodiscard]] S reference_stiffness(const pair_props<S>& p, S /*current_overlap*/) const noexcept {
+    [[nodiscard]] stiffness_bound<S> reference_stiffness(const pair_props<S>& p, S /*current_overlap*/) const noexcept {
         const S kn = normal_stiffness(p);
-        return kn * std::max(S(1), static_cast<S>(p_.kt_ratio));
+        return {kn, static_cast<S>(p_.kt_ratio) * kn};
     }
 
     /// Elastic energy of the normal spring, k_n delta^2 / 2, J.
@@ -92,5 +94,6 @@ private:
 static_assert(ContactLaw<hooke, disk2d<double>>);
 static_assert(ContactLaw<hooke, disk2d<float>>);
 static_assert(ContactLaw<hooke, sphere3d<double>>);
+static_assert(ContactLaw<hooke, sphere3d<float>>);
 
 } // namespace floe::contact

@@ -32,4 +32,12 @@ struct contact_coeffs {
     S gamma_t;   ///< tangential damping coefficient, N s/m
 };
 
+/// The stiffest a pair's normal and tangential springs may get soon, for the time-step
+/// estimate, N/m.
+template <class S>
+struct stiffness_bound {
+    S normal;
+    S tangential;
+};
+
 } // namespace floe::contact

@@ -35,13 +35,15 @@ template <class S>
     return s > S(0) ? S(1) / s : mi * mj / (mi + mj);
 }
 
-/// Adds contact forces and torques to `p`; returns the number of touching pairs.
+/// Adds contact forces and torques to `p`; returns the number of touching pairs. Slots with
+/// `skip[k]` set (bonded pairs when contacts between bonded particles are off) are passed over.
 template <class Dim, class Law>
 std::size_t contact_forces(particle_store<Dim>& p, const Law& law,
                            const neighbor::verlet_list<typename Dim::scalar, Dim::dim>& nl,
                            std::array<std::vector<typename Dim::scalar>, Dim::dim>& xi,
                            std::span<const pair_moduli<typename Dim::scalar>> moduli,
-                           std::size_t n_materials, typename Dim::scalar dt) noexcept {
+                           std::size_t n_materials, typename Dim::scalar dt,
+                           std::span<const std::uint8_t> skip = {}) noexcept {
     using S = typename Dim::scalar;
     using V = typename Dim::vector;
     using A = typename Dim::angular;
@@ -63,7 +65,7 @@ std::size_t contact_forces(particle_store<Dim>& p, const Law& law,
             const V d = p.position(j) - xi_pos;
             const S dist2 = d.squaredNorm();
             const S rsum = rad[i] + rad[j];
-            if (!(dist2 < rsum * rsum) || dist2 <= S(0)) {
+            if (!(dist2 < rsum * rsum) || dist2 <= S(0) || (!skip.empty() && skip[k])) {
                 for (int c = 0; c < D; ++c) xi[c][k] = S(0);
                 continue;
             }

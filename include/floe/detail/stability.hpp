@@ -14,7 +14,9 @@
 ///
 /// Damping lowers the limit: for a damped oscillator with ratio zeta central differences are
 /// stable while omega dt < 2 (sqrt(1 + zeta^2) - zeta) (Belytschko et al., Nonlinear Finite
-/// Elements, 2000, section 6.3).
+/// Elements, 2000, section 6.3). Only the contacts are damped; where an undamped bond acts
+/// beside them the row's damping ratio is diluted to zeta sqrt(lambda_damped / lambda), since
+/// the dashpot is sized by the contact stiffness alone. The bound is taken row by row.
 #pragma once
 
 #include <algorithm>
@@ -28,48 +30,74 @@ namespace floe::detail {
 /// Row sums of the Gershgorin bound, per particle: translational and rotational.
 template <class S>
 struct stiffness_rows {
-    std::vector<S> trans, rot;
-    double zeta = 0.0; ///< largest damping ratio seen
+    std::vector<S> trans, rot;         ///< all interactions
+    std::vector<S> trans_d, rot_d;     ///< the damped ones only
+    double zeta = 0.0; ///< largest damping ratio of the damped interactions
+    bool damped = false; ///< whether the add_* calls that follow are damped ones
 
     void reset(std::size_t n) {
         trans.assign(n, S(0));
         rot.assign(n, S(0));
+        trans_d.assign(n, S(0));
+        rot_d.assign(n, S(0));
         zeta = 0.0;
+        damped = false;
     }
-    /// A central (normal) spring of stiffness k between i and j.
-    void add_normal(std::size_t i, std::size_t j, S k, S inv_mi, S inv_mj) noexcept {
+    /// A central (normal) spring of stiffness k between i and j; with `one_sided` only i's row
+    /// is charged (a contact that may form with a particle like j).
+    void add_normal(std::size_t i, std::size_t j, S k, S inv_mi, S inv_mj, bool one_sided = false) noexcept {
         const S gi = std::sqrt(inv_mi), gj = std::sqrt(inv_mj);
         const S sum = gi + gj;
-        trans[i] += k * gi * sum;
-        trans[j] += k * gj * sum;
+        add(trans, trans_d, i, k * gi * sum);
+        if (!one_sided) add(trans, trans_d, j, k * gj * sum);
     }
     /// A spring of stiffness k on the relative tangential displacement, arms a_i and a_j.
     void add_tangential(std::size_t i, std::size_t j, S k, S inv_mi, S inv_mj, S ai, S aj, S inv_ii,
-                        S inv_ij) noexcept {
+                        S inv_ij, bool one_sided = false) noexcept {
         const S gi = std::sqrt(inv_mi), gj = std::sqrt(inv_mj);
         const S hi = ai * std::sqrt(inv_ii), hj = aj * std::sqrt(inv_ij);
         const S sum = gi + gj + hi + hj;
-        trans[i] += k * gi * sum;
-        trans[j] += k * gj * sum;
-        rot[i] += k * hi * sum;
-        rot[j] += k * hj * sum;
+        add(trans, trans_d, i, k * gi * sum);
+        add(rot, rot_d, i, k * hi * sum);
+        if (one_sided) return;
+        add(trans, trans_d, j, k * gj * sum);
+        add(rot, rot_d, j, k * hj * sum);
     }
     /// A spring of stiffness k on the relative rotation (bending, twisting).
     void add_rotational(std::size_t i, std::size_t j, S k, S inv_ii, S inv_ij) noexcept {
         const S hi = std::sqrt(inv_ii), hj = std::sqrt(inv_ij);
         const S sum = hi + hj;
-        rot[i] += k * hi * sum;
-        rot[j] += k * hj * sum;
+        add(rot, rot_d, i, k * hi * sum);
+        add(rot, rot_d, j, k * hj * sum);
     }
-    void add_damping(double z) noexcept { zeta = std::max(zeta, z); }
+    /// The interactions added from now on are damped with ratio z.
+    void begin_damped(double z) noexcept {
+        damped = true;
+        zeta = std::max(zeta, z);
+    }
+    void end_damped() noexcept { damped = false; }
 
-    /// 2 / omega_max (sqrt(1 + zeta^2) - zeta); +infinity when nothing couples anything.
+    /// min over rows of 2 / sqrt(lambda) (sqrt(1 + z^2) - z), z = zeta sqrt(lambda_d / lambda);
+    /// +infinity when nothing couples anything.
     [[nodiscard]] double critical_step() const noexcept {
-        double lam = 0.0;
-        for (S v : trans) lam = std::max(lam, double(v));
-        for (S v : rot) lam = std::max(lam, double(v));
-        if (!(lam > 0.0)) return std::numeric_limits<double>::infinity();
-        return 2.0 / std::sqrt(lam) * (std::sqrt(1.0 + zeta * zeta) - zeta);
+        double dt = std::numeric_limits<double>::infinity();
+        auto scan = [&](const std::vector<S>& all, const std::vector<S>& d) {
+            for (std::size_t i = 0; i < all.size(); ++i) {
+                const double lam = double(all[i]);
+                if (!(lam > 0.0)) continue;
+                const double z = zeta * std::sqrt(double(d[i]) / lam);
+                dt = std::min(dt, 2.0 / std::sqrt(lam) * (std::sqrt(1.0 + z * z) - z));
+            }
+        };
+        scan(trans, trans_d);
+        scan(rot, rot_d);
+        return dt;
+    }
+
+private:
+    void add(std::vector<S>& all, std::vector<S>& d, std::size_t i, S v) noexcept {
+        all[i] += v;
+        if (damped) d[i] += v;
     }
 };
 

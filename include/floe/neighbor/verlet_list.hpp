@@ -60,14 +60,17 @@ public:
     }
 
     /// Rebuilds if needed; returns true when it did.
-    bool update(const std::array<std::span<const S>, D>& x, std::span<const S> radius) {
+    bool update(const std::array<std::span<const S>, D>& x, std::span<const S> radius,
+                std::span<const S> mobility = {}) {
         if (!needs_rebuild(x, radius.size())) return false;
-        build(x, radius);
+        build(x, radius, mobility);
         return true;
     }
 
-    /// Unconditional rebuild.
-    void build(const std::array<std::span<const S>, D>& x, std::span<const S> radius) {
+    /// Unconditional rebuild. With `mobility` (e.g. the inverse masses) given, pairs where both
+    /// entries are zero (two fixed or driven particles, which no force can move) are left out.
+    void build(const std::array<std::span<const S>, D>& x, std::span<const S> radius,
+               std::span<const S> mobility = {}) {
         const std::size_t n = radius.size();
         S rmax = S(0);
         for (S r : radius) rmax = std::max(rmax, r);
@@ -75,7 +78,9 @@ public:
 
         old_offsets_.swap(offsets_);
         old_partners_.swap(partners_);
-        const std::size_t old_n = valid_ ? std::min(ref_n_, n) : 0;
+        // an invalidated list still holds its pairs: particles are only ever appended, so old
+        // indices still name the same particles and the history maps across
+        const std::size_t old_n = built_ ? std::min(ref_n_, n) : 0;
 
         offsets_.assign(n + 1, 0);
         partners_.clear();
@@ -84,6 +89,7 @@ public:
             const S ri = radius[i];
             cells_.for_each_near(i, [&](std::uint32_t j) {
                 if (j <= i) return;
+                if (!mobility.empty() && mobility[i] == S(0) && mobility[j] == S(0)) return;
                 S d2 = S(0);
                 for (int k = 0; k < D; ++k) {
                     const S d = x[k][j] - x[k][i];
@@ -111,6 +117,7 @@ public:
         for (int k = 0; k < D; ++k) ref_[k].assign(x[k].begin(), x[k].end());
         ref_n_ = n;
         valid_ = true;
+        built_ = true;
         ++builds_;
     }
 
@@ -125,6 +132,7 @@ public:
 private:
     S skin_ = S(0);
     bool valid_ = false;
+    bool built_ = false;
     std::size_t ref_n_ = 0;
     std::size_t builds_ = 0;
     cell_list<S, D> cells_;

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <floe/core/error.hpp>
+#include <floe/core/math.hpp>
 #include <floe/core/material.hpp>
 #include <floe/core/motion.hpp>
 

@@ -1,0 +1,239 @@
+// SPDX-License-Identifier: MIT
+/// @file
+/// The ice-beam paper's two lab tests as scenes (paper section 3.1, Fig. 2; DESIGN section 6).
+///
+/// Three-point bending: a beam of hexagonal rows (length 700 mm, nominal height 70 mm,
+/// thickness b = h_d = 70 mm) on two supports 500 mm apart, loaded at mid-span from the top by
+/// a pin moving down at constant speed. Supports and pin are particles of radius
+/// `tool_radius` (2D disks; in 3D one sphere per HCP layer, i.e. a row of spheres across the
+/// thickness). Each tool is placed touching (zero overlap) the beam particle nearest to its
+/// nominal position in the same layer, so the span is exact and the load builds from the
+/// first step without an initial gap or impact.
+///
+/// Uniaxial compression: a block of hexagonal rows (width 100 mm, nominal height 250 mm,
+/// thickness 100 mm) between two plates. A plate is one particle of the specimen's diameter
+/// directly below (above) each particle of the bottom (top) row, touching it: the bottom plate
+/// is fixed, the top plate driven down at constant speed. Plate particles are not bonded.
+///
+/// `bond_specimen` then bonds every touching pair of specimen particles (never a tool).
+#pragma once
+
+#include <floe/core/error.hpp>
+#include <floe/core/motion.hpp>
+#include <floe/neighbor/verlet_list.hpp>
+#include <floe/scene/lattice.hpp>
+#include <floe/store/particle_store.hpp>
+
+#include <algorithm>
+#include <array>
+#include <span>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace floe::scene {
+
+enum class test_kind { bending, compression };
+
+/// Geometry and loading of a specimen test, SI units.
+struct specimen_spec {
+    test_kind kind = test_kind::bending;
+    double d = 0.01;            ///< particle diameter
+    double length = 0.7;        ///< bending: beam length L; compression: nominal height
+    double height = 0.07;       ///< bending: nominal beam height h; compression: width h
+    double thickness = 0.07;    ///< b (2D: the disk thickness h_d; 3D: filled with HCP layers)
+    double span = 0.5;          ///< bending: support distance l
+    double tool_radius = 0.01;  ///< bending: pin and support radius
+    double speed = 0.002;       ///< pin / top plate speed, m/s
+    std::uint16_t material = 0; ///< specimen material
+    std::uint16_t tool_material = 0;
+
+    void validate() const {
+        floe::detail::require_positive("d", d);
+        floe::detail::require_positive("length", length);
+        floe::detail::require_positive("height", height);
+        floe::detail::require_positive("thickness", thickness);
+        floe::detail::require_positive("tool radius", tool_radius);
+        floe::detail::require_non_negative("speed", speed);
+        if (kind == test_kind::bending) {
+            floe::detail::require_positive("span", span);
+            if (span >= length) throw invalid_argument("span must be shorter than the beam length");
+        }
+        if (height < d || length < 2 * d) throw invalid_argument("the specimen must be at least a few particles in size");
+    }
+};
+
+/// What was built: ids, counts and the actual geometry.
+struct specimen {
+    specimen_spec spec;
+    std::vector<particle_id> loaded;   ///< pin (bending) or top plate (compression), driven
+    std::vector<particle_id> fixed;    ///< supports or bottom plate
+    particle_id first_specimen = 0;    ///< specimen particles have ids [first, first + count)
+    std::size_t specimen_particles = 0;
+    std::size_t rows = 0, per_row = 0, layers = 1;
+    double h = 0.0;         ///< actual section height (bending) or width (compression), m
+    double b = 0.0;         ///< actual thickness, m
+    double gauge = 0.0;     ///< compression: actual specimen height (strain = U / gauge); bending: span
+    double h_over_d = 0.0;  ///< h / d
+    /// Specimen particles whose mean height the gauge compares (see measure/gauge.hpp):
+    /// bending: the central rows at mid-span (`gauge_near`) and over both supports
+    /// (`gauge_far`); compression: the rows at 1/4 and 3/4 of the height.
+    std::vector<particle_id> gauge_near, gauge_far;
+};
+
+/// Builds the specimen and its tools in `sim`. Dimension 2 builds disks (the disk thickness
+/// of the simulation's `disk2d` is used as b); dimension 3 fills the thickness with HCP layers.
+template <class Sim>
+specimen build_specimen(Sim& sim, const specimen_spec& spec) {
+    using dim_t = typename Sim::dimension;
+    using S = typename dim_t::scalar;
+    constexpr int D = dim_t::dim;
+    spec.validate();
+    specimen out;
+    out.spec = spec;
+    const double d = spec.d;
+    const bool bending = spec.kind == test_kind::bending;
+
+    // lattice: rows along x; bending: L along x, h along y; compression: width along x
+    const double along = bending ? spec.length : spec.height;
+    const double across = bending ? spec.height : spec.length;
+    out.per_row = static_cast<std::size_t>(std::floor(along / d + 1e-9));
+    out.rows = rows_for_height(across, d);
+    out.layers = D == 3 ? layers_for_thickness(spec.thickness, d) : 1;
+    auto sites = hex_sites(out.rows, out.per_row, out.layers, d);
+
+    double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin, zmax = -ymin, zmin = ymin;
+    for (const auto& s : sites) {
+        ymin = std::min(ymin, s.y);
+        ymax = std::max(ymax, s.y);
+        zmin = std::min(zmin, s.z);
+        zmax = std::max(zmax, s.z);
+    }
+    const double extent_y = ymax - ymin + d; // outer edge to outer edge
+    const double width_x = double(out.per_row) * d;
+    if constexpr (D == 2) out.b = double(sim.particles().dimension().thickness);
+    else out.b = zmax - zmin + d;
+    if (bending) {
+        out.h = extent_y;
+        out.gauge = spec.span;
+    } else {
+        out.h = width_x;
+        out.gauge = extent_y;
+    }
+    out.h_over_d = out.h / d;
+
+    auto add = [&](double x, double y, double z, double r, std::uint16_t mat, motion m, double vy) {
+        particle_spec<dim_t> p;
+        p.position[0] = S(x);
+        p.position[1] = S(y);
+        if constexpr (D == 3) p.position[2] = S(z);
+        p.radius = S(r);
+        p.material = mat;
+        p.motion = m;
+        p.velocity[1] = S(vy);
+        return sim.add_particle(p);
+    };
+
+    bool first = true;
+    for (const auto& s : sites) {
+        const auto id = add(s.x, s.y, s.z, d / 2, spec.material, motion::free, 0.0);
+        if (first) out.first_specimen = id;
+        first = false;
+    }
+    out.specimen_particles = sites.size();
+
+    // gauge rows: the particles whose mean height measures the specimen's own deformation
+    for (std::size_t k = 0; k < sites.size(); ++k) {
+        const auto& st = sites[k];
+        const auto id = static_cast<particle_id>(out.first_specimen + k);
+        if (bending) {
+            const bool central = 2 * st.row + 1 == out.rows || 2 * st.row + 1 == out.rows + 1 || 2 * st.row + 1 == out.rows - 1;
+            if (!central) continue;
+            const double mid = spec.length / 2;
+            if (std::abs(st.x - mid) < 0.75 * d) out.gauge_near.push_back(id);
+            if (std::abs(std::abs(st.x - mid) - spec.span / 2) < 0.75 * d) out.gauge_far.push_back(id);
+        } else {
+            const auto ra = static_cast<std::size_t>(std::lround(double(out.rows - 1) / 4.0));
+            const auto rb = static_cast<std::size_t>(std::lround(3.0 * double(out.rows - 1) / 4.0));
+            if (st.row == ra) out.gauge_near.push_back(id);
+            if (st.row == rb) out.gauge_far.push_back(id);
+        }
+    }
+
+    // top and bottom row of each layer (B layers of HCP sit d sqrt(3)/6 higher)
+    std::vector<double> lay_lo(out.layers, std::numeric_limits<double>::infinity()), lay_hi(out.layers, -lay_lo[0]);
+    for (const auto& s : sites) {
+        lay_lo[s.layer] = std::min(lay_lo[s.layer], s.y);
+        lay_hi[s.layer] = std::max(lay_hi[s.layer], s.y);
+    }
+    auto in_edge_row = [&](const site& s, bool top) {
+        return top ? s.y >= lay_hi[s.layer] - 1e-6 * d : s.y <= lay_lo[s.layer] + 1e-6 * d;
+    };
+    // the site of a layer's top or bottom row nearest to x
+    auto nearest = [&](std::size_t layer, bool top, double x) {
+        const site* best = nullptr;
+        for (const auto& s : sites) {
+            if (s.layer != layer || !in_edge_row(s, top)) continue;
+            if (!best || std::abs(s.x - x) < std::abs(best->x - x)) best = &s;
+        }
+        return best;
+    };
+
+    for (std::size_t layer = 0; layer < out.layers; ++layer) {
+        if (bending) {
+            const double rt = spec.tool_radius, reach = rt + d / 2;
+            // tool touching site s from above (+1) or below (-1) at horizontal position x
+            auto touching = [&](const site& s, double x, double side) {
+                const double dx = x - s.x;
+                return s.y + side * std::sqrt(std::max(reach * reach - dx * dx, 0.0));
+            };
+            const double mid = spec.length / 2;
+            const site* top = nearest(layer, true, mid);
+            out.loaded.push_back(add(mid, touching(*top, mid, +1), top->z, rt, spec.tool_material, motion::driven, -spec.speed));
+            for (double x : {mid - spec.span / 2, mid + spec.span / 2}) {
+                const site* bot = nearest(layer, false, x);
+                out.fixed.push_back(add(x, touching(*bot, x, -1), bot->z, rt, spec.tool_material, motion::fixed, 0.0));
+            }
+        } else {
+            for (const auto& s : sites) {
+                if (s.layer != layer) continue;
+                if (in_edge_row(s, false)) out.fixed.push_back(add(s.x, s.y - d, s.z, d / 2, spec.tool_material, motion::fixed, 0.0));
+                if (in_edge_row(s, true))
+                    out.loaded.push_back(add(s.x, s.y + d, s.z, d / 2, spec.tool_material, motion::driven, -spec.speed));
+            }
+        }
+    }
+    return out;
+}
+
+/// Bonds every touching pair of specimen particles (not the tools). Returns the bond count.
+template <class Sim>
+std::size_t bond_specimen(Sim& sim, const specimen& sp, double tolerance = 1e-6) {
+    using S = typename Sim::scalar;
+    const auto& p = sim.particles();
+    const particle_id lo = sp.first_specimen;
+    std::size_t made = 0;
+    // the specimen is the contiguous id range [lo, hi): a neighbour search over it alone
+    neighbor::verlet_list<S, Sim::D> nl(S(2 * tolerance) * S(sp.spec.d));
+    std::array<std::span<const S>, Sim::D> x;
+    for (int k = 0; k < Sim::D; ++k) x[k] = p.x(k).subspan(p.index_of(lo), sp.specimen_particles);
+    nl.build(x, p.radius().subspan(p.index_of(lo), sp.specimen_particles));
+    const auto off = nl.offsets();
+    const auto nb = nl.partners();
+    const std::size_t base = p.index_of(lo);
+    for (std::size_t i = 0; i < sp.specimen_particles; ++i)
+        for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+            const std::size_t j = nb[k];
+            const S dist = (p.position(base + j) - p.position(base + i)).norm();
+            const S rsum = p.radius()[base + i] + p.radius()[base + j];
+            if (dist <= rsum * (S(1) + S(tolerance))) {
+                sim.add_bond(p.ids()[base + i], p.ids()[base + j]);
+                ++made;
+            }
+        }
+    return made;
+}
+
+} // namespace floe::scene

@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: MIT
+/// @file
+/// Small helpers shared by the test sources: the dimension policies of the tests, analytic
+/// masses (written out here, not taken from the library, so tests compare against them), and
+/// the gathered positions the neighbour lists take.
+#pragma once
+
+#include <floe/floe.hpp>
+
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <span>
+
+namespace floe_test {
+
+/// Disk thickness h_d of the 2D tests, m (the paper's ice sheet).
+inline constexpr double thickness = 0.07;
+
+/// disk2d{0.07} or sphere3d{}.
+template <class Dim>
+[[nodiscard]] Dim make_dimension() {
+    if constexpr (Dim::dim == 2) return Dim(typename Dim::scalar(thickness));
+    else return Dim{};
+}
+
+/// Sea ice of the paper's Table 1: rho = 920 kg/m^3, E = 1 GPa, nu = 0.3.
+template <class S>
+[[nodiscard]] floe::material<S> ice() {
+    return {S(920), S(1e9), S(0.3)};
+}
+
+/// m = rho h pi r^2 (disk) or (4/3) pi r^3 rho (sphere), kg.
+template <class Dim>
+[[nodiscard]] double analytic_mass(double density, double r) {
+    constexpr double pi = std::numbers::pi;
+    if constexpr (Dim::dim == 2) return density * thickness * pi * r * r;
+    else return 4.0 / 3.0 * pi * r * r * r * density;
+}
+
+/// I = m r^2 / 2 (disk) or (2/5) m r^2 (sphere), kg m^2.
+template <class Dim>
+[[nodiscard]] double analytic_inertia(double m, double r) {
+    if constexpr (Dim::dim == 2) return 0.5 * m * r * r;
+    else return 0.4 * m * r * r;
+}
+
+/// A vector along x (or any axis k) of the dimension's vector type.
+template <class Dim>
+[[nodiscard]] typename Dim::vector axis_vector(int k, double length) {
+    typename Dim::vector v = Dim::vector::Zero();
+    v[k] = typename Dim::scalar(length);
+    return v;
+}
+
+/// The positions of a store as the neighbour lists take them.
+template <class Store>
+[[nodiscard]] auto positions(const Store& p) {
+    std::array<std::span<const typename Store::S>, Store::D> x;
+    for (int k = 0; k < Store::D; ++k) x[k] = p.x(k);
+    return x;
+}
+
+/// |a - b| / |b|, or |a| when b = 0.
+[[nodiscard]] inline double rel_err(double a, double b) {
+    return b != 0.0 ? std::abs(a - b) / std::abs(b) : std::abs(a);
+}
+
+} // namespace floe_test
