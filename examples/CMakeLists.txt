@@ -11,3 +11,50 @@ foreach(source IN LISTS floe_example_sources)
     OUTPUT_NAME "${name}"
     RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/examples")
 endforeach()
+
+find_package(Threads REQUIRED)
+foreach(source IN LISTS floe_example_sources)
+  get_filename_component(name "${source}" NAME_WLE)
+  target_link_libraries(floe_example_${name} PRIVATE Threads::Threads)
+endforeach()
+
+# Bad input ends with one "error: ..." line and exit code 2 (DESIGN section 8).
+if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_example_uniaxial_compression)
+  # name|arg,arg,...
+  set(floe_bad_inputs
+    "unknown_option|--frobnicate,1"
+    "missing_value|--d"
+    "negative_size|--d,-0.01"
+    "zero_size|--d,0"
+    "nan_size|--d,nan"
+    "nan_modulus|--E-b,nan"
+    "negative_modulus|--E-b,-1e9"
+    "zero_strength|--sigma-b,0"
+    "infinite_speed|--speed,inf"
+    "unstable_dt|--dt,1e-4"
+    "bad_dim|--dim,4"
+    "not_a_number|--sigma-b,1MPa"
+    "stray_argument|beam")
+  foreach(example three_point_bending uniaxial_compression)
+    foreach(case IN LISTS floe_bad_inputs)
+      string(FIND "${case}" "|" bar)
+      string(SUBSTRING "${case}" 0 ${bar} what)
+      math(EXPR from "${bar} + 1")
+      string(SUBSTRING "${case}" ${from} -1 args)
+      add_test(NAME example.${example}.${what}
+        COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_${example}>" "-DARGS=${args}" -DEXPECT=2
+                -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
+      set_tests_properties(example.${example}.${what} PROPERTIES LABELS examples)
+    endforeach()
+  endforeach()
+  foreach(case "restitution|0|--e,0.5" "bad_restitution|2|--e,1.5" "unknown_option|2|--x,1")
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 what)
+    list(GET parts 1 code)
+    list(GET parts 2 args)
+    add_test(NAME example.collision.${what}
+      COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_collision>" "-DARGS=${args}" -DEXPECT=${code}
+              -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
+    set_tests_properties(example.collision.${what} PROPERTIES LABELS examples)
+  endforeach()
+endif()

@@ -4,6 +4,8 @@
 // Bad input ends with a one-line error and exit code 2; a run that blows up, with exit code 3.
 #pragma once
 
+#include "specimen_run.hpp"
+
 #include <floe/floe.hpp>
 #include <floe/io/csv.hpp>
 #include <floe/io/json.hpp>
@@ -127,141 +129,126 @@ private:
     std::map<std::string, option> o_;
 };
 
-/// Builds, runs and reports one specimen test for dimension policy `Dim`.
-template <class Dim>
-int run(const options& o, Dim dim) {
-    using model = floe::model<Dim, floe::contact::hertz, floe::bond::parallel_bond, floe::integrate::velocity_verlet>;
-    using S = typename Dim::scalar;
-    const double e_b = o.num("E-b");
-    const double e_particle = o.num("E", false, true) > 0 ? o.num("E") : e_b;
-    const double e_tool = o.num("tool-E", false, true) > 0 ? o.num("tool-E") : e_particle;
-
-    floe::contact::hertz contact{{.restitution = o.num("e"), .friction = o.num("mu", false, true)}};
-    floe::bond::parallel_bond bond{{.youngs_modulus = e_b,
-                                    .stiffness_ratio = o.num("lambda-ns"),
-                                    .radius_factor = o.num("lambda-r"),
-                                    .tensile_strength = o.num("sigma-b"),
-                                    .shear_strength = o.num("tau-b", false, true)}};
-    floe::simulation<model> sim{dim, contact, bond};
-    floe::scene::specimen_spec spec;
-    spec.kind = o.kind();
-    spec.d = o.num("d");
-    spec.length = o.num("length");
-    spec.height = o.num("height");
-    spec.thickness = o.num("thickness");
-    spec.span = o.num("span");
-    spec.tool_radius = o.num("tool-radius");
-    spec.speed = o.num("speed");
-    spec.material = sim.add_material({S(o.num("rho")), S(e_particle), S(o.num("nu", false, true))});
-    spec.tool_material = sim.add_material({S(o.num("rho")), S(e_tool), S(o.num("nu", false, true))});
-    const auto sp = floe::scene::build_specimen(sim, spec);
-    const std::size_t bonds = floe::scene::bond_specimen(sim, sp);
-    sim.set_contact_between_bonded(o.flag("contact-bonded"));
-
-    // time step: DESIGN section 5 (the paper's 2e-6 s is above the stable limit at small d)
-    const double dt_crit = sim.critical_time_step();
-    const double factor = o.num("dt-factor");
-    if (factor > 1.0) throw usage_error("--dt-factor must not exceed 1");
-    std::string rule = o.str("dt");
-    double dt = 0;
-    if (rule == "paper") {
-        dt = std::min(2e-6, factor * dt_crit);
-        rule = dt < 2e-6 ? "stable" : "paper";
-    } else if (rule == "auto") {
-        dt = factor * dt_crit;
-    } else {
-        dt = o.num("dt");
-        rule = "given";
+/// The options as run parameters.
+inline run::params to_params(const options& o) {
+    run::params p;
+    p.kind = o.kind();
+    const double dim = o.num("dim");
+    if (dim != 2 && dim != 3) throw usage_error("--dim must be 2 or 3");
+    p.dim = int(dim);
+    p.d = o.num("d");
+    p.e_b = o.num("E-b");
+    p.sigma_b = o.num("sigma-b");
+    p.tau_b = o.num("tau-b", false, true);
+    p.lambda_ns = o.num("lambda-ns");
+    p.lambda_r = o.num("lambda-r");
+    p.e_particle = o.num("E", false, true);
+    p.e_tool = o.num("tool-E", false, true);
+    p.nu = o.num("nu", false, true);
+    p.mu = o.num("mu", false, true);
+    p.rho = o.num("rho");
+    p.restitution = o.num("e");
+    p.dt_rule = o.str("dt");
+    if (p.dt_rule != "paper" && p.dt_rule != "auto") {
+        p.dt = o.num("dt");
+        p.dt_rule = "given";
     }
-    sim.set_time_step(dt, o.flag("force-dt") ? floe::time_step_check::force : floe::time_step_check::enforce);
-
-    floe::measure::test_options topt;
-    topt.sample_interval = o.num("sample");
-    topt.stop_fraction = o.num("stop-drop");
-    topt.max_time = o.num("max-time");
+    p.dt_factor = o.num("dt-factor");
+    if (p.dt_factor > 1.0) throw usage_error("--dt-factor must not exceed 1");
+    p.force_dt = o.flag("force-dt");
+    p.speed = o.num("speed");
+    p.contact_bonded = o.flag("contact-bonded");
+    p.length = o.num("length");
+    p.height = o.num("height");
+    p.thickness = o.num("thickness");
+    p.span = o.num("span");
+    p.tool_radius = o.num("tool-radius");
+    p.test.sample_interval = o.num("sample");
+    p.test.stop_fraction = o.num("stop-drop");
+    p.test.max_time = o.num("max-time");
     const std::string from = o.str("modulus-from");
     if (from != "gauge" && from != "tool") throw usage_error("--modulus-from must be 'gauge' or 'tool'");
-    topt.modulus_from = from == "gauge" ? floe::measure::deformation::gauge : floe::measure::deformation::tool;
+    p.test.modulus_from = from == "gauge" ? floe::measure::deformation::gauge : floe::measure::deformation::tool;
+    return p;
+}
 
+/// The JSON summary of a run (DESIGN section 8).
+inline std::string to_json(const run::report& r) {
+    const bool bend = r.in.kind == floe::scene::test_kind::bending;
+    const auto& res = r.outcome.result;
+    const auto& sp = r.specimen;
+    floe::io::json_object j;
+    j.add("test", bend ? "three_point_bending" : "uniaxial_compression")
+        .add("dim", r.in.dim)
+        .add("d", r.in.d)
+        .add("h", sp.h)
+        .add("b", sp.b)
+        .add("h_over_d", sp.h_over_d)
+        .add("rows", sp.rows)
+        .add("layers", sp.layers)
+        .add("particles", sp.specimen_particles)
+        .add("tool_particles", r.all_particles - sp.specimen_particles)
+        .add("bonds", r.bonds)
+        .add("E_b", r.in.e_b)
+        .add("sigma_b", r.in.sigma_b)
+        .add("speed", r.in.speed)
+        .add("steps", r.steps)
+        .add("dt", r.dt)
+        .add("dt_rule", r.dt_rule)
+        .add("dt_critical", r.dt_critical)
+        .add("simulated_seconds", r.simulated)
+        .add("wall_seconds", r.wall)
+        .add("failed", r.outcome.failed)
+        .add("P_max", res.p_max)
+        .add("U_at_P_max", res.u_at_p_max)
+        .add("t_at_P_max", res.t_at_p_max)
+        .add(bend ? "sigma_f" : "sigma_c", res.strength)
+        .add(bend ? "sigma_f_over_sigma_b" : "sigma_c_over_sigma_b", res.strength / r.in.sigma_b)
+        .add("E_s", res.modulus)
+        .add("E_s_over_E_b", res.modulus / r.in.e_b)
+        .add("E_s_from", r.in.test.modulus_from == floe::measure::deformation::gauge ? "gauge" : "tool")
+        .add("E_s_gauge", r.e_s_gauge())
+        .add("E_s_tool", r.e_s_tool())
+        .add("points_A_B", fmt::format("{:.0f}% and {:.0f}% of P_max", 100 * res.point_a, 100 * res.point_b))
+        .add("broken_bonds", r.broken)
+        .add("first_break_time", r.outcome.first_break);
+    return j.str();
+}
+
+/// Builds, runs and reports one specimen test.
+inline int run_and_report(const options& o) {
+    const run::params p = to_params(o);
     const bool bar = !o.flag("quiet") && isatty(fileno(stderr));
-    const auto start = std::chrono::steady_clock::now();
-    auto outcome = floe::measure::run_specimen_test(sim, sp, topt, [&](double t, double load) {
+    int last = -1;
+    const auto r = run::run_specimen(p, [&](double t, double load, std::size_t broken) {
         if (!bar) return;
-        static int last = -1;
-        const int pct = int(100.0 * std::min(1.0, t / topt.max_time));
-        if (pct == last && sim.breaks().empty()) return;
+        const int pct = int(100.0 * std::min(1.0, t / p.test.max_time));
+        if (pct == last && broken == 0) return;
         last = pct;
-        fmt::print(stderr, "\r t = {:8.4f} s  P = {:10.2f} N  broken {:6}", t, load, sim.breaks().size());
+        fmt::print(stderr, "\r t = {:8.4f} s  P = {:10.2f} N  broken {:6}", t, load, broken);
     });
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (bar) fmt::print(stderr, "\n");
-
-    if (!o.str("csv").empty()) floe::io::write_curve_csv(o.str("csv"), sp, outcome.curve);
-
-    const bool bend = o.kind() == floe::scene::test_kind::bending;
-    const auto& r = outcome.result;
-    // the modulus from the other deformation measure, for comparison
-    const auto other = floe::measure::analyse(sp, outcome.curve,
-                                              topt.modulus_from == floe::measure::deformation::gauge
-                                                  ? floe::measure::deformation::tool
-                                                  : floe::measure::deformation::gauge,
-                                              outcome.gauge_length);
-    const double e_s_gauge = topt.modulus_from == floe::measure::deformation::gauge ? r.modulus : other.modulus;
-    const double e_s_tool = topt.modulus_from == floe::measure::deformation::tool ? r.modulus : other.modulus;
-    const double sigma_b = o.num("sigma-b");
+    if (!o.str("csv").empty()) floe::io::write_curve_csv(o.str("csv"), r.specimen, r.outcome.curve);
     if (o.flag("json")) {
-        floe::io::json_object j;
-        j.add("test", bend ? "three_point_bending" : "uniaxial_compression")
-            .add("dim", int(Dim::dim))
-            .add("d", spec.d)
-            .add("h", sp.h)
-            .add("b", sp.b)
-            .add("h_over_d", sp.h_over_d)
-            .add("rows", sp.rows)
-            .add("layers", sp.layers)
-            .add("particles", sp.specimen_particles)
-            .add("tool_particles", sim.particles().size() - sp.specimen_particles)
-            .add("bonds", bonds)
-            .add("E_b", e_b)
-            .add("sigma_b", sigma_b)
-            .add("speed", spec.speed)
-            .add("steps", sim.step_count())
-            .add("dt", dt)
-            .add("dt_rule", rule)
-            .add("dt_critical", dt_crit)
-            .add("simulated_seconds", sim.time())
-            .add("wall_seconds", wall)
-            .add("failed", outcome.failed)
-            .add("P_max", r.p_max)
-            .add("U_at_P_max", r.u_at_p_max)
-            .add("t_at_P_max", r.t_at_p_max)
-            .add(bend ? "sigma_f" : "sigma_c", r.strength)
-            .add(bend ? "sigma_f_over_sigma_b" : "sigma_c_over_sigma_b", r.strength / sigma_b)
-            .add("E_s", r.modulus)
-            .add("E_s_over_E_b", r.modulus / e_b)
-            .add("E_s_from", from)
-            .add("E_s_gauge", e_s_gauge)
-            .add("E_s_tool", e_s_tool)
-            .add("points_A_B", fmt::format("{:.0f}% and {:.0f}% of P_max", 100 * r.point_a, 100 * r.point_b))
-            .add("broken_bonds", sim.breaks().size())
-            .add("first_break_time", outcome.first_break);
-        fmt::print("{}\n", j.str());
-    } else {
-        fmt::print("{} ({}D), d = {} m: {} particles, {} bonds, h = {:.4f} m, h/d = {:.2f}\n",
-                   bend ? "three-point bending" : "uniaxial compression", Dim::dim, spec.d, sp.specimen_particles,
-                   bonds, sp.h, sp.h_over_d);
-        fmt::print("dt = {:.3g} s ({}; stable limit {:.3g} s), {} steps, {:.3f} s simulated, {:.1f} s wall\n", dt,
-                   rule, dt_crit, sim.step_count(), sim.time(), wall);
-        fmt::print("P_max = {:.1f} N   {} = {:.4g} MPa ({} / sigma_b = {:.3f})\n", r.p_max,
-                   bend ? "sigma_f" : "sigma_c", r.strength / 1e6, bend ? "sigma_f" : "sigma_c", r.strength / sigma_b);
-        fmt::print("E_s = {:.4g} GPa (E_s / E_b = {:.3f}; from the {}, points A, B at {:.0f}%, {:.0f}% of P_max; "
-                   "from the {}: {:.4g} GPa)\n",
-                   r.modulus / 1e9, r.modulus / e_b, from == "gauge" ? "specimen gauge" : "tool travel",
-                   100 * r.point_a, 100 * r.point_b, from == "gauge" ? "tool travel" : "specimen gauge",
-                   other.modulus / 1e9);
-        fmt::print("broken bonds: {}, first at t = {:.4f} s{}\n", sim.breaks().size(), outcome.first_break,
-                   outcome.failed ? "" : " (no failure before --max-time)");
+        fmt::print("{}\n", to_json(r));
+        return 0;
     }
+    const bool bend = p.kind == floe::scene::test_kind::bending;
+    const auto& res = r.outcome.result;
+    const bool gauge = p.test.modulus_from == floe::measure::deformation::gauge;
+    fmt::print("{} ({}D), d = {} m: {} particles, {} bonds, h = {:.4f} m, h/d = {:.2f}\n",
+               bend ? "three-point bending" : "uniaxial compression", p.dim, p.d, r.specimen.specimen_particles,
+               r.bonds, r.specimen.h, r.specimen.h_over_d);
+    fmt::print("dt = {:.3g} s ({}; stable limit {:.3g} s), {} steps, {:.3f} s simulated, {:.1f} s wall\n", r.dt,
+               r.dt_rule, r.dt_critical, r.steps, r.simulated, r.wall);
+    fmt::print("P_max = {:.1f} N   {} = {:.4g} MPa ({} / sigma_b = {:.3f})\n", res.p_max, bend ? "sigma_f" : "sigma_c",
+               res.strength / 1e6, bend ? "sigma_f" : "sigma_c", res.strength / p.sigma_b);
+    fmt::print("E_s = {:.4g} GPa (E_s / E_b = {:.3f}; from the {}, points A, B at {:.0f}%, {:.0f}% of P_max; "
+               "from the {}: {:.4g} GPa)\n",
+               res.modulus / 1e9, res.modulus / p.e_b, gauge ? "specimen gauge" : "tool travel", 100 * res.point_a,
+               100 * res.point_b, gauge ? "tool travel" : "specimen gauge", r.other.modulus / 1e9);
+    fmt::print("broken bonds: {}, first at t = {:.4f} s{}\n", r.broken, r.outcome.first_break,
+               r.outcome.failed ? "" : " (no failure before --max-time)");
     return 0;
 }
 
@@ -274,10 +261,7 @@ inline int main(int argc, char** argv, floe::scene::test_kind kind) {
             o.print_help(argv[0]);
             return 0;
         }
-        const double dim = o.num("dim");
-        if (dim == 2) return run(o, floe::disk2d<double>{o.num("thickness")});
-        if (dim == 3) return run(o, floe::sphere3d<double>{});
-        throw usage_error("--dim must be 2 or 3");
+        return run_and_report(o);
     } catch (const usage_error& e) {
         fmt::print(stderr, "error: {}\n", e.what());
         return 2;

@@ -36,9 +36,10 @@ using bonded_sim = floe::simulation<bonded_model<Dim>>;
 
 /// A simulation of bonded ice particles (Table 1 density) without contacts.
 template <class Dim>
-[[nodiscard]] bonded_sim<Dim> make_sim(double tensile_strength = unbreakable, double shear_strength = 0.0) {
+[[nodiscard]] bonded_sim<Dim> make_sim(double tensile_strength = unbreakable, double shear_strength = 0.0,
+                                       double ratio = stiffness_ratio) {
     floe::bond::parallel_bond law(floe::bond::parallel_bond::parameters{.youngs_modulus = bond_modulus,
-                                                                        .stiffness_ratio = stiffness_ratio,
+                                                                        .stiffness_ratio = ratio,
                                                                         .radius_factor = 1.0,
                                                                         .tensile_strength = tensile_strength,
                                                                         .shear_strength = shear_strength});
@@ -132,7 +133,7 @@ template <class V>
 }
 
 /// The parallel bond between radii ri and rj from the paper's formulas (eqs. 5-14):
-/// R_b = min(ri, rj), l_b = ri + rj, k_bn = E_b / l_b, k_bt = k_bn / lambda_ns; section 2D the
+/// R_b = min(ri, rj), l_b = ri + rj, k_bn = E_b / l_b, k_bt = k_bn / lambda_ns (`ratio`); section 2D the
 /// cuboid of the disk thickness h (S_b = 2 R_b h, I_z = (2/3) h R_b^3), 3D the cylinder
 /// (pi R_b^2, pi R_b^4 / 4, J = pi R_b^4 / 2).
 struct analytic_bond {
@@ -145,12 +146,12 @@ struct analytic_bond {
 };
 
 template <class Dim>
-[[nodiscard]] analytic_bond bond_of(double ri, double rj) {
+[[nodiscard]] analytic_bond bond_of(double ri, double rj, double ratio = stiffness_ratio) {
     analytic_bond b{};
     b.rb = std::min(ri, rj);
     b.lb = ri + rj;
     b.kn = bond_modulus / b.lb;
-    b.kt = b.kn / stiffness_ratio;
+    b.kt = b.kn / ratio;
     if constexpr (Dim::dim == 2) {
         const double h = floe_test::thickness;
         b.area = 2.0 * b.rb * h;

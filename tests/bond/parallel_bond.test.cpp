@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -52,12 +53,13 @@ struct bonded_pair {
     bonded_sim<Dim> sim;
     floe::particle_id a = 0, b = 0;
     std::size_t ia = 0, ib = 0;
-    analytic_bond bond = bond_of<Dim>(r_first, r_second);
+    analytic_bond bond;
     Eigen::Vector3d e = bond_axis<Dim>();
 
     bonded_pair(motion ma, const Eigen::Vector3d& va, const Eigen::Vector3d& wa, motion mb, const Eigen::Vector3d& vb,
-                const Eigen::Vector3d& wb, double tensile = unbreakable, double shear = 0.0)
-        : sim(make_sim<Dim>(tensile, shear)) {
+                const Eigen::Vector3d& wb, double tensile = unbreakable, double shear = 0.0,
+                double ratio = stiffness_ratio)
+        : sim(make_sim<Dim>(tensile, shear, ratio)), bond(bond_of<Dim>(r_first, r_second, ratio)) {
         a = add(sim, vec<Dim>(0, 0, 0), r_first, ma, from3<Dim>(va), ang_from3<Dim>(wa));
         b = add(sim, from3<Dim>(bond.lb * e), r_second, mb, from3<Dim>(vb), ang_from3<Dim>(wb));
         sim.add_bond(a, b);
@@ -121,10 +123,9 @@ TEST_CASE_TEMPLATE("parallel bond: constants are the paper's section and stiffne
     // tau_b = 0 means tau_b = sigma_b (paper section 2.3)
     CHECK(bs.sigma_max()[0] == doctest::Approx(1.5e6).epsilon(formula_tol));
     CHECK(bs.tau_max()[0] == doctest::Approx(1.5e6).epsilon(formula_tol));
-    if constexpr (Dim::dim == 3) {
-        CHECK(rel_err(bs.kt_polar()[0], ref.kt_polar()) < formula_tol);
-        CHECK(rel_err(bs.polar_modulus()[0], ref.polar / ref.rb) < formula_tol);
-    }
+    // twisting (3D; in 2D J = I_y + I_z of the cuboid is kept but never loaded)
+    CHECK(rel_err(bs.kt_polar()[0], ref.kt_polar()) < formula_tol);
+    CHECK(rel_err(bs.polar_modulus()[0], ref.polar / ref.rb) < formula_tol);
 }
 
 TEST_CASE("parallel bond: the bond energy of a const 3D simulation compiles") {
@@ -234,11 +235,15 @@ TEST_CASE_TEMPLATE("parallel bond: bending stiffness is k_bn I", Dim, floe::disk
     }
 }
 
+/// In 3D k_bt J = (k_bn / 2)(2 I) = k_bn I at the paper's lambda_ns = 2: the twist tests use
+/// lambda_ns = 3, so that twisting with the bending stiffness would show.
+constexpr double twist_ratio = 3.0;
+
 TEST_CASE("parallel bond: twisting stiffness is k_bt J in 3D") {
     using Dim = floe::sphere3d<double>;
     const double w = 0.5; // rad/s about the bond axis
     const Eigen::Vector3d e = bond_axis<Dim>();
-    bonded_pair<Dim> p(motion::fixed, zero3, zero3, motion::driven, zero3, w * e);
+    bonded_pair<Dim> p(motion::fixed, zero3, zero3, motion::driven, zero3, w * e, unbreakable, 0.0, twist_ratio);
     p.sim.step(pair_steps);
     const double theta = w * double(pair_steps) * pair_dt;
     const double m = p.bond.kt_polar() * theta;
@@ -313,8 +318,8 @@ TEST_CASE_TEMPLATE("parallel bond: the stored forces and moments turn with a rig
 /// (an axial motion along a straight chain keeps every bond axis fixed, so the bond is exactly a
 /// linear spring k = k_bn S_b), and the period is read from the zero crossings of the end
 /// particle's velocity, cleaner than a front arrival time, which dispersion smears.
-/// Velocity Verlet's phase error (omega dt)^2 / 24 is 3e-5; the crossings are interpolated
-/// linearly over 500 steps a period.
+/// Velocity Verlet's phase error (omega dt)^2 / 24 is 5e-5 at dt = dt_crit / 2 (190 steps a
+/// period); the crossings are interpolated linearly between steps.
 constexpr double mode_tol = 1e-3;
 /// The discrete chain's dispersion: omega_1 N l_b / pi differs from c by (pi / 2N)^2 / 6 = 5e-4.
 constexpr double wave_speed_tol = 0.02;
@@ -371,7 +376,8 @@ constexpr double symmetry_tol = 1e-12;
 
 /// A zig-zag chain of alternating radii (so a_i != a_j), spinning as a whole and perturbed, so
 /// every bond sees tension or compression, shear, bending (and twist in 3D) and the bond axes
-/// turn by a tenth of a radian. `reverse`: particles added last to first; `swap`: add_bond(b, a).
+/// turn by a few tenths of a radian (50 rad/s for 3000 steps of 2.5 us). `reverse`: particles
+/// added last to first; `swap`: add_bond(b, a); `bonds_backwards`: bonds added last to first.
 template <class Dim>
 struct chain_run {
     std::vector<Eigen::Vector3d> x0, x, v, w; ///< by position along the chain
@@ -388,7 +394,8 @@ chain_run<Dim> run_chain(bool reverse, bool swap, bool bonds_backwards) {
     for (std::size_t k = 0; k + 1 < n; ++k) {
         const double alpha = (k % 2 == 0 ? 25.0 : -15.0) * pi / 180.0, beta = 0.7 * double(k);
         Eigen::Vector3d dir(std::cos(alpha), std::sin(alpha), 0.0);
-        if constexpr (Dim::dim == 3) dir = {std::cos(alpha), std::sin(alpha) * std::cos(beta), std::sin(alpha) * std::sin(beta)};
+        if constexpr (Dim::dim == 3)
+            dir = {std::cos(alpha), std::sin(alpha) * std::cos(beta), std::sin(alpha) * std::sin(beta)};
         x[k + 1] = x[k] + (r[k] + r[k + 1]) * dir;
     }
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -400,7 +407,8 @@ chain_run<Dim> run_chain(bool reverse, bool swap, bool bonds_backwards) {
     for (std::size_t q = 0; q < n; ++q) {
         const std::size_t k = reverse ? n - 1 - q : q;
         const double kk = double(k);
-        const Eigen::Vector3d dv(0.05 * std::sin(1.7 * kk + 0.3), 0.05 * std::cos(2.3 * kk), 0.04 * std::sin(0.9 * kk + 1.0));
+        const Eigen::Vector3d dv(0.05 * std::sin(1.7 * kk + 0.3), 0.05 * std::cos(2.3 * kk),
+                                 0.04 * std::sin(0.9 * kk + 1.0));
         const Eigen::Vector3d dw(8.0 * std::cos(1.1 * kk), 6.0 * std::sin(2.9 * kk), 10.0 * std::sin(1.3 * kk + 0.5));
         id[k] = add(sim, from3<Dim>(x[k]), r[k], motion::free, from3<Dim>(spin.cross(x[k] - c) + dv),
                     ang_from3<Dim>(spin + dw));
@@ -422,7 +430,8 @@ chain_run<Dim> run_chain(bool reverse, bool swap, bool bonds_backwards) {
         out.v.push_back(vector3(ps.velocity(i)));
         out.w.push_back(angular3(ps.angular_velocity(i)));
     }
-    if constexpr (bond_energy_compiles<bonded_sim<Dim>>) out.energy = sim.bond_energy(); // else: the energy tests report it
+    // (where bond_energy() does not compile, the stiffness tests report it)
+    if constexpr (bond_energy_compiles<bonded_sim<Dim>>) out.energy = sim.bond_energy();
     const auto& bs = sim.bonds();
     for (std::size_t b = 0; b < bs.size(); ++b) {
         out.max_fn = std::max(out.max_fn, std::abs(double(bs.normal_force()[b])));
@@ -538,7 +547,7 @@ cantilever_result cantilever(std::size_t n) {
 }
 
 /// The tip load against the discrete beam, exact for the statics: what is left is the residual
-/// vibration after the ramp, averaged over 10 periods (0.1 % seen).
+/// vibration after the ramp, averaged over 10 periods (below 0.07 % seen).
 constexpr double discrete_beam_tol = 0.01;
 /// The discrete beam against the continuum Timoshenko beam: 1/n_b^2 of the bending compliance,
 /// 0.3 % at 20 particles.
@@ -568,11 +577,17 @@ constexpr double strength = 1e6;
 /// (150.75 under compression): half a step away from the integer, far beyond round-off.
 constexpr double steps_to_break = 100.5;
 
+/// Steps the pair to one step before `step` (intact), then one step (broken, with the record),
+/// then on (no second record).
 template <class Dim>
-void check_break(const bonded_pair<Dim>& p, std::uint64_t step, floe::bond::break_mode mode, double strength_of_mode,
-                 double stress_per_step) {
+void run_to_break(bonded_pair<Dim>& p, std::uint64_t step, floe::bond::break_mode mode, double strength_of_mode,
+                  double stress_per_step) {
+    p.sim.step(std::size_t(step - 1));
+    REQUIRE(p.sim.breaks().empty());
+    CHECK(p.sim.bonds().intact() == 1);
+    p.sim.step();
     REQUIRE(p.sim.breaks().size() == 1);
-    const auto& rec = p.sim.breaks()[0];
+    const auto rec = p.sim.breaks()[0];
     CHECK(rec.step == step);
     CHECK(rec.mode == mode);
     CHECK(rel_err(rec.time, double(step) * pair_dt) < formula_tol);
@@ -581,6 +596,13 @@ void check_break(const bonded_pair<Dim>& p, std::uint64_t step, floe::bond::brea
     CHECK(s < strength_of_mode + 1.01 * stress_per_step);
     CHECK(p.sim.bonds().intact() == 0);
     CHECK(p.sim.bonds().alive()[0] == 0);
+    // in the step it broke, none of its force, shear or moment was applied
+    for (std::size_t i : {p.ia, p.ib}) {
+        CHECK(p.f(i).norm() == 0.0);
+        CHECK(p.tq(i).norm() == 0.0);
+    }
+    p.sim.step(50);
+    CHECK(p.sim.breaks().size() == 1);
 }
 
 TEST_CASE_TEMPLATE("parallel bond: breaks in tension in the step the tensile stress passes sigma_b", Dim,
@@ -589,11 +611,7 @@ TEST_CASE_TEMPLATE("parallel bond: breaks in tension in the step the tensile str
     // sigma = F_n / S_b = k_bn x n e after n steps of e each
     const double e = strength / (ref.kn * steps_to_break);
     bonded_pair<Dim> p(motion::fixed, zero3, zero3, motion::driven, e / pair_dt * bond_axis<Dim>(), zero3, strength);
-    p.sim.step(100);
-    CHECK(p.sim.breaks().empty());
-    CHECK(p.sim.bonds().intact() == 1);
-    p.sim.step(50);
-    check_break(p, 101, floe::bond::break_mode::tension, strength, ref.kn * e);
+    run_to_break(p, 101, floe::bond::break_mode::tension, strength, ref.kn * e);
     CHECK(p.sim.breaks()[0].tau < 1e-6 * strength);
 }
 
@@ -607,8 +625,7 @@ TEST_CASE_TEMPLATE("parallel bond: breaks in shear in the step the shear stress 
     const double e = tau_b / (ref.kt * steps_to_break);
     bonded_pair<Dim> p(motion::fixed, zero3, zero3, motion::driven, e / pair_dt * bond_normal<Dim>(), zero3, strength,
                        tau_b);
-    p.sim.step(150);
-    check_break(p, 101, floe::bond::break_mode::shear, tau_b, ref.kt * e);
+    run_to_break(p, 101, floe::bond::break_mode::shear, tau_b, ref.kt * e);
     CHECK(p.sim.breaks()[0].sigma < 1e-2 * strength);
 }
 
@@ -623,8 +640,7 @@ TEST_CASE_TEMPLATE("parallel bond: bending breaks by the outer-fibre tensile str
 
     SUBCASE("bending alone") {
         bonded_pair<Dim> p(motion::driven, zero3, wa * u, motion::driven, zero3, w * u, strength);
-        p.sim.step(150);
-        check_break(p, 101, floe::bond::break_mode::tension, strength, ref.kn * ref.rb * dtheta);
+        run_to_break(p, 101, floe::bond::break_mode::tension, strength, ref.kn * ref.rb * dtheta);
         CHECK(p.sim.breaks()[0].tau < 1e-6 * strength);
     }
     SUBCASE("compression lowers the tensile stress") {
@@ -633,19 +649,17 @@ TEST_CASE_TEMPLATE("parallel bond: bending breaks by the outer-fibre tensile str
         const double ec = ref.rb * dtheta / 3.0;
         bonded_pair<Dim> p(motion::driven, zero3, wa * u, motion::driven, -ec / pair_dt * bond_axis<Dim>(), w * u,
                            strength);
-        p.sim.step(200);
-        check_break(p, 151, floe::bond::break_mode::tension, strength, ref.kn * (ref.rb * dtheta - ec));
+        run_to_break(p, 151, floe::bond::break_mode::tension, strength, ref.kn * (ref.rb * dtheta - ec));
     }
 }
 
 TEST_CASE_TEMPLATE("parallel bond: twisting breaks in shear in 3D", Dim, floe::sphere3d<double>) {
-    const auto ref = bond_of<Dim>(r_first, r_second);
+    const auto ref = bond_of<Dim>(r_first, r_second, twist_ratio);
     // tau = |M_tw| R_b / J = k_bt R_b theta
     const double dtheta = strength / (ref.kt * ref.rb * steps_to_break);
     bonded_pair<Dim> p(motion::fixed, zero3, zero3, motion::driven, zero3, dtheta / pair_dt * bond_axis<Dim>(),
-                       strength);
-    p.sim.step(150);
-    check_break(p, 101, floe::bond::break_mode::shear, strength, ref.kt * ref.rb * dtheta);
+                       strength, 0.0, twist_ratio);
+    run_to_break(p, 101, floe::bond::break_mode::shear, strength, ref.kt * ref.rb * dtheta);
 }
 
 TEST_CASE_TEMPLATE("parallel bond: compression alone never breaks a bond", Dim, floe::disk2d<double>,
@@ -693,7 +707,7 @@ TEST_CASE("parallel bond: a broken bond carries no force and its record names th
     // in the step it broke, its force was not applied
     CHECK(vector3(ps.force(ps.index_of(a))).norm() == 0.0);
     CHECK(vector3(ps.force(ps.index_of(b))).norm() == 0.0);
-    // push the pair back together and through: no bond, no contact (no_contact), no force
+    // push the pair back together, into a deep overlap: no bond, no contact (no_contact), no force
     sim.particles().set_velocity(ps.index_of(b), from3<Dim>(-0.5 * ref.lb / (200 * pair_dt) * ax));
     for (int s = 0; s < 200; ++s) {
         sim.step();
@@ -705,6 +719,101 @@ TEST_CASE("parallel bond: a broken bond carries no force and its record names th
     CHECK(sim.bonds().intact() == 0);
     CHECK(sim.bonds().normal_force()[0] == 0.0);
     CHECK(sim.bond_energy() == 0.0);
+}
+
+// --- contacts after a break -------------------------------------------------------------
+
+/// Hertz with e = 1 (no damping) and no friction: the contact force is the elastic
+/// (4/3) E* sqrt(R* delta) delta along n, round-off apart.
+constexpr double contact_tol = 1e-9;
+
+template <class Dim>
+using hertz_bonded_sim =
+    floe::simulation<floe::model<Dim, floe::contact::hertz, floe::bond::parallel_bond,
+                                 floe::integrate::velocity_verlet>>;
+
+/// A fixed particle and a free one overlapping it by delta0, bonded, the free one spinning so that
+/// the bond breaks by bending within a few steps while they still overlap.
+template <class Sim>
+struct overlapping_pair {
+    using Dim = typename Sim::dimension;
+    static constexpr double r = 0.005, delta0 = 2e-6, spin = 400.0; // m, m, rad/s
+    Sim sim;
+    std::size_t ia = 0, ib = 0;
+    Eigen::Vector3d e = bond_axis<Dim>();
+
+    explicit overlapping_pair(Sim s, bool contact_between_bonded) : sim(std::move(s)) {
+        sim.add_material(floe_test::ice<double>());
+        const auto a = add(sim, vec<Dim>(0, 0, 0), r, motion::fixed);
+        const auto b = add(sim, from3<Dim>((2 * r - delta0) * e), r, motion::free, vec<Dim>(0, 0, 0),
+                           ang_from3<Dim>(spin * bending_axis<Dim>()));
+        sim.set_contact_between_bonded(contact_between_bonded);
+        sim.add_bond(a, b);
+        ia = sim.particles().index_of(a);
+        ib = sim.particles().index_of(b);
+    }
+    [[nodiscard]] Eigen::Vector3d f(std::size_t i) const { return vector3(sim.particles().force(i)); }
+    [[nodiscard]] Eigen::Vector3d x(std::size_t i) const { return vector3(sim.particles().position(i)); }
+    /// The force of the bond on b (its second particle) from the stored state: -F_n n + F_t.
+    [[nodiscard]] Eigen::Vector3d bond_force_on_b() const {
+        const auto& bs = sim.bonds();
+        const Eigen::Vector3d d = x(ib) - x(ia), n = d / d.norm();
+        Eigen::Vector3d ft;
+        if constexpr (Dim::dim == 2) ft = double(bs.shear_force(0)[0]) * Eigen::Vector3d::UnitZ().cross(n);
+        else ft = {double(bs.shear_force(0)[0]), double(bs.shear_force(1)[0]), double(bs.shear_force(2)[0])};
+        return -double(bs.normal_force()[0]) * n + ft;
+    }
+    /// The Hertz force on b at the current overlap, E* from ice on ice (E = 1 GPa, nu = 0.3).
+    [[nodiscard]] Eigen::Vector3d hertz_on_b() const {
+        const Eigen::Vector3d d = x(ib) - x(ia);
+        const double delta = 2 * r - d.norm(), e_star = 1e9 / (2.0 * (1.0 - 0.09)), r_star = r / 2;
+        return 4.0 / 3.0 * e_star * std::sqrt(r_star * delta) * delta * d / d.norm();
+    }
+};
+
+TEST_CASE_TEMPLATE("parallel bond: a broken pair interacts by contact only", Dim, floe::disk2d<double>,
+                   floe::sphere3d<double>) {
+    const floe::bond::parallel_bond law(floe::bond::parallel_bond::parameters{.tensile_strength = strength});
+    const floe::contact::hertz hertz(floe::contact::hertz::parameters{.restitution = 1.0, .friction = 0.0});
+    using nc_sim = bonded_sim<Dim>;
+    using hz_sim = hertz_bonded_sim<Dim>;
+    const auto dim = floe_test::make_dimension<Dim>();
+    overlapping_pair<nc_sim> plain(nc_sim(dim, {}, law), true);
+    const double dt = 0.2 * plain.sim.critical_time_step();
+    plain.sim.set_time_step(dt);
+
+    SUBCASE("contact off between bonded particles: the bond alone until it breaks, then the contact alone") {
+        overlapping_pair<hz_sim> p(hz_sim(dim, hertz, law), false);
+        p.sim.set_time_step(dt);
+        std::size_t steps = 0;
+        while (p.sim.breaks().empty() && steps < 1000) {
+            p.sim.step();
+            plain.sim.step();
+            ++steps;
+            // until the break the overlapping pair moves as without any contact law
+            if (p.sim.breaks().empty()) CHECK((p.f(p.ib) - plain.f(plain.ib)).norm() < contact_tol * p.f(p.ib).norm());
+        }
+        REQUIRE(p.sim.breaks().size() == 1);
+        CHECK(p.sim.breaks()[0].mode == floe::bond::break_mode::tension);
+        CHECK(steps > 1);
+        REQUIRE(plain.sim.breaks().size() == 1);
+        // from the next step on the pair, still overlapping, feels the Hertz contact and nothing else
+        p.sim.step();
+        plain.sim.step();
+        REQUIRE(2 * overlapping_pair<hz_sim>::r - (p.x(p.ib) - p.x(p.ia)).norm() > 0.0);
+        const Eigen::Vector3d fh = p.hertz_on_b();
+        CHECK((p.f(p.ib) - fh).norm() < contact_tol * fh.norm());
+        CHECK(plain.f(plain.ib).norm() == 0.0);
+    }
+    SUBCASE("contact on between bonded particles (default): the contact acts beside the intact bond") {
+        overlapping_pair<hz_sim> p(hz_sim(dim, hertz, law), true);
+        p.sim.set_time_step(dt);
+        p.sim.step();
+        REQUIRE(p.sim.breaks().empty());
+        REQUIRE(p.sim.bonds().normal_force()[0] != 0.0);
+        const Eigen::Vector3d fh = p.hertz_on_b();
+        CHECK((p.f(p.ib) - p.bond_force_on_b() - fh).norm() < contact_tol * fh.norm());
+    }
 }
 
 } // TEST_SUITE

@@ -39,7 +39,7 @@ namespace detail {
 template <class T>
 [[nodiscard]] std::string format_value(T value) {
     std::ostringstream os;
-    os.precision(17);
+    os.precision(6);
     os << value;
     return os.str();
 }

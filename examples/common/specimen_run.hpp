@@ -1,0 +1,143 @@
+// SPDX-License-Identifier: MIT
+// One specimen test from a flat set of parameters: builds the scene, picks the time step, runs
+// it to failure and returns what was measured. Shared by the two test examples, the paper
+// validation sweeps and the calibration.
+#pragma once
+
+#include <floe/floe.hpp>
+#include <floe/measure/specimen_test.hpp>
+#include <floe/scene/specimen.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace run {
+
+/// Everything a specimen test needs, SI units, defaults from the paper's Table 1.
+struct params {
+    floe::scene::test_kind kind = floe::scene::test_kind::bending;
+    int dim = 2;
+    double d = 0.01;
+    double e_b = 1e9, sigma_b = 1e6, tau_b = 0.0, lambda_ns = 2.0, lambda_r = 1.0;
+    double e_particle = 0.0; ///< 0: = e_b
+    double e_tool = 0.0;     ///< 0: = particle modulus
+    double nu = 0.3, mu = 0.015, rho = 920.0, restitution = 0.3;
+    std::string dt_rule = "paper"; ///< "paper", "auto" or "given"
+    double dt = 2e-6;              ///< with "given"
+    double dt_factor = 0.5;
+    bool force_dt = false;
+    double speed = 0.002;
+    bool contact_bonded = true;
+    double length = 0.0, height = 0.0, thickness = 0.0; ///< 0: the paper's for the test kind
+    double span = 0.5, tool_radius = 0.01;
+    floe::measure::test_options test;
+
+    /// The paper's specimen dimensions for the test kind where not set.
+    void fill_geometry() {
+        const bool bend = kind == floe::scene::test_kind::bending;
+        if (length == 0.0) length = bend ? 0.7 : 0.25;
+        if (height == 0.0) height = bend ? 0.07 : 0.1;
+        if (thickness == 0.0) thickness = bend ? 0.07 : 0.1;
+    }
+};
+
+/// What one run measured.
+struct report {
+    params in;
+    floe::scene::specimen specimen;
+    std::size_t bonds = 0, all_particles = 0;
+    double dt = 0.0, dt_critical = 0.0;
+    std::string dt_rule;
+    std::uint64_t steps = 0;
+    double simulated = 0.0, wall = 0.0;
+    floe::measure::test_outcome outcome;
+    floe::measure::test_result other; ///< E_s from the other deformation measure
+    std::size_t broken = 0;
+
+    [[nodiscard]] double e_s_gauge() const {
+        return in.test.modulus_from == floe::measure::deformation::gauge ? outcome.result.modulus : other.modulus;
+    }
+    [[nodiscard]] double e_s_tool() const {
+        return in.test.modulus_from == floe::measure::deformation::tool ? outcome.result.modulus : other.modulus;
+    }
+};
+
+template <class Dim, class Progress>
+report run_with(params in, Dim dim, Progress&& progress) {
+    using model = floe::model<Dim, floe::contact::hertz, floe::bond::parallel_bond, floe::integrate::velocity_verlet>;
+    using S = typename Dim::scalar;
+    in.fill_geometry();
+    const double e_particle = in.e_particle > 0 ? in.e_particle : in.e_b;
+    const double e_tool = in.e_tool > 0 ? in.e_tool : e_particle;
+    floe::contact::hertz contact{{.restitution = in.restitution, .friction = in.mu}};
+    floe::bond::parallel_bond bond{{.youngs_modulus = in.e_b,
+                                    .stiffness_ratio = in.lambda_ns,
+                                    .radius_factor = in.lambda_r,
+                                    .tensile_strength = in.sigma_b,
+                                    .shear_strength = in.tau_b}};
+    floe::simulation<model> sim{dim, contact, bond};
+    floe::scene::specimen_spec spec;
+    spec.kind = in.kind;
+    spec.d = in.d;
+    spec.length = in.length;
+    spec.height = in.height;
+    spec.thickness = in.thickness;
+    spec.span = in.span;
+    spec.tool_radius = in.tool_radius;
+    spec.speed = in.speed;
+    spec.material = sim.add_material({S(in.rho), S(e_particle), S(in.nu)});
+    spec.tool_material = sim.add_material({S(in.rho), S(e_tool), S(in.nu)});
+
+    report r;
+    r.in = in;
+    r.specimen = floe::scene::build_specimen(sim, spec);
+    r.bonds = floe::scene::bond_specimen(sim, r.specimen);
+    r.all_particles = sim.particles().size();
+    sim.set_contact_between_bonded(in.contact_bonded);
+
+    // DESIGN section 5: the paper's 2e-6 s is above the stable limit at small d
+    r.dt_critical = sim.critical_time_step();
+    if (in.dt_factor > 1.0 || !(in.dt_factor > 0.0)) throw floe::invalid_argument("dt factor must lie in (0, 1]");
+    if (in.dt_rule == "paper") {
+        r.dt = std::min(2e-6, in.dt_factor * r.dt_critical);
+        r.dt_rule = r.dt < 2e-6 ? "stable" : "paper";
+    } else if (in.dt_rule == "auto") {
+        r.dt = in.dt_factor * r.dt_critical;
+        r.dt_rule = "auto";
+    } else {
+        r.dt = in.dt;
+        r.dt_rule = "given";
+    }
+    sim.set_time_step(r.dt, in.force_dt ? floe::time_step_check::force : floe::time_step_check::enforce);
+
+    const auto start = std::chrono::steady_clock::now();
+    r.outcome = floe::measure::run_specimen_test(sim, r.specimen, in.test,
+                                                 [&](double t, double load) { progress(t, load, sim.breaks().size()); });
+    r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.steps = sim.step_count();
+    r.simulated = sim.time();
+    r.broken = sim.breaks().size();
+    const auto other_measure = in.test.modulus_from == floe::measure::deformation::gauge
+                                   ? floe::measure::deformation::tool
+                                   : floe::measure::deformation::gauge;
+    r.other = floe::measure::analyse(r.specimen, r.outcome.curve, other_measure, r.outcome.gauge_length);
+    return r;
+}
+
+/// Runs `in` in 2D (disks of the specimen's thickness) or 3D (HCP spheres).
+template <class Progress>
+report run_specimen(params in, Progress&& progress) {
+    in.fill_geometry();
+    if (in.dim == 2) return run_with(in, floe::disk2d<double>{in.thickness}, progress);
+    if (in.dim == 3) return run_with(in, floe::sphere3d<double>{}, progress);
+    throw floe::invalid_argument("dimension must be 2 or 3, got " + std::to_string(in.dim));
+}
+
+inline report run_specimen(const params& in) {
+    return run_specimen(in, [](double, double, std::size_t) {});
+}
+
+} // namespace run
