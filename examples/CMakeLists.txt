@@ -34,7 +34,8 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
     "unstable_dt|--dt,1e-4"
     "bad_dim|--dim,4"
     "not_a_number|--sigma-b,1MPa"
-    "stray_argument|beam")
+    "stray_argument|beam"
+    "bad_packing|--packing,bcc")
   foreach(example three_point_bending uniaxial_compression)
     foreach(case IN LISTS floe_bad_inputs)
       string(FIND "${case}" "|" bar)

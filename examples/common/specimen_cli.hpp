@@ -60,7 +60,8 @@ public:
             {"dt-factor", {"0.5", "fraction of the stable time step for 'paper' and 'auto'"}},
             {"force-dt", {"0", "accept a --dt above the stable limit", true}},
             {"speed", {"0.002", "loading speed, m/s"}},
-            {"dim", {"2", "2: disks of thickness b; 3: HCP spheres filling b"}},
+            {"dim", {"2", "2: disks of thickness b; 3: close-packed spheres filling b"}},
+            {"packing", {"hcp", "3D stacking of the layers: hcp or fcc"}},
             {"contact-bonded", {"1", "contacts act between bonded particles too (0/1)"}},
             {"length", {bend ? "0.7" : "0.25", bend ? "beam length L, m" : "specimen height, m"}},
             {"height", {bend ? "0.07" : "0.1", bend ? "nominal beam height h, m" : "specimen width h, m"}},
@@ -136,6 +137,9 @@ inline run::params to_params(const options& o) {
     const double dim = o.num("dim");
     if (dim != 2 && dim != 3) throw usage_error("--dim must be 2 or 3");
     p.dim = int(dim);
+    const std::string packing = o.str("packing");
+    if (packing != "hcp" && packing != "fcc") throw usage_error("--packing must be 'hcp' or 'fcc'");
+    p.packing = packing == "hcp" ? floe::scene::stacking::hcp : floe::scene::stacking::fcc;
     p.d = o.num("d");
     p.e_b = o.num("E-b");
     p.sigma_b = o.num("sigma-b");
@@ -186,6 +190,7 @@ inline std::string to_json(const run::report& r) {
         .add("h_over_d", sp.h_over_d)
         .add("rows", sp.rows)
         .add("layers", sp.layers)
+        .add("packing", r.in.dim == 3 ? (r.in.packing == floe::scene::stacking::hcp ? "hcp" : "fcc") : "hexagonal")
         .add("particles", sp.specimen_particles)
         .add("tool_particles", r.all_particles - sp.specimen_particles)
         .add("bonds", r.bonds)

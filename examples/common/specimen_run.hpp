@@ -20,6 +20,7 @@ namespace run {
 struct params {
     floe::scene::test_kind kind = floe::scene::test_kind::bending;
     int dim = 2;
+    floe::scene::stacking packing = floe::scene::stacking::hcp; ///< 3D
     double d = 0.01;
     double e_b = 1e9, sigma_b = 1e6, tau_b = 0.0, lambda_ns = 2.0, lambda_r = 1.0;
     double e_particle = 0.0; ///< 0: = e_b
@@ -88,6 +89,7 @@ report run_with(params in, Dim dim, Progress&& progress) {
     spec.span = in.span;
     spec.tool_radius = in.tool_radius;
     spec.speed = in.speed;
+    spec.packing = in.packing;
     spec.material = sim.add_material({S(in.rho), S(e_particle), S(in.nu)});
     spec.tool_material = sim.add_material({S(in.rho), S(e_tool), S(in.nu)});
 

@@ -7,9 +7,10 @@
 ///   h = (rows - 1) d sqrt(3)/2 + d
 /// high (DESIGN section 6: d = 10 mm, 8 rows, h = 70.6 mm, h/d = 7.06).
 ///
-/// 3D hexagonal close packing: the same 2D lattice as layers in the x-y plane, layers
-/// d sqrt(2/3) apart along z, every other layer (B) shifted by (d/2, d sqrt(3)/6) so that its
-/// spheres sit in the hollows of the A layers (ABAB stacking). Each bulk sphere touches 12.
+/// 3D close packings: the same 2D lattice as layers in the x-y plane, layers d sqrt(2/3) apart
+/// along z, each layer's spheres in the hollows of the one below: a B layer is an A layer shifted
+/// by (d/2, d sqrt(3)/6), a C layer by (d, d sqrt(3)/3). HCP stacks ABAB, FCC ABCABC. Each bulk
+/// sphere touches 12 in both.
 #pragma once
 
 #include <floe/core/error.hpp>
@@ -48,10 +49,14 @@ struct site {
     return double(layers - 1) * d * std::sqrt(2.0 / 3.0) + d;
 }
 
-/// Sites of `layers` HCP layers (1 layer = the 2D hexagonal lattice) of `rows` rows, even rows
-/// holding `per_row` sites; the lowest-left site's outer edge at (x0, y0, z0).
+/// Stacking of close-packed layers in 3D.
+enum class stacking { hcp, fcc };
+
+/// Sites of `layers` close-packed layers (1 layer = the 2D hexagonal lattice) of `rows` rows,
+/// even rows holding `per_row` sites; the lowest-left site's outer edge at (x0, y0, z0).
 [[nodiscard]] inline std::vector<site> hex_sites(std::size_t rows, std::size_t per_row, std::size_t layers, double d,
-                                                 double x0 = 0.0, double y0 = 0.0, double z0 = 0.0) {
+                                                 double x0 = 0.0, double y0 = 0.0, double z0 = 0.0,
+                                                 stacking stack = stacking::hcp) {
     floe::detail::require_positive("d", d);
     if (rows == 0 || per_row == 0 || layers == 0)
         throw invalid_argument("a lattice needs at least one row, one site per row and one layer");
@@ -59,14 +64,16 @@ struct site {
     const double dy = d * std::sqrt(3.0) / 2.0;
     const double dz = d * std::sqrt(2.0 / 3.0);
     for (std::size_t l = 0; l < layers; ++l) {
-        const bool b_layer = l % 2 == 1;
+        // 0 = A, 1 = B, 2 = C
+        const std::size_t kind = stack == stacking::hcp ? l % 2 : l % 3;
         for (std::size_t r = 0; r < rows; ++r) {
-            // in a B layer the row shift alternates the other way, so the B layer stays inside
-            const bool shifted = (r % 2 == 1) != b_layer;
+            // a B layer's half-d shift makes its row shift alternate the other way (so the layer
+            // stays inside); a C layer's whole-d shift leaves the A pattern
+            const bool shifted = (r % 2 == 1) != (kind == 1);
             const std::size_t n = shifted ? per_row - 1 : per_row;
             for (std::size_t k = 0; k < n; ++k)
                 out.push_back({x0 + d / 2 + (shifted ? d / 2 : 0.0) + double(k) * d,
-                               y0 + d / 2 + double(r) * dy + (b_layer ? d * std::sqrt(3.0) / 6.0 : 0.0),
+                               y0 + d / 2 + double(r) * dy + double(kind) * d * std::sqrt(3.0) / 6.0,
                                z0 + d / 2 + double(l) * dz, r, l});
         }
     }

@@ -49,6 +49,7 @@ struct specimen_spec {
     double speed = 0.002;       ///< pin / top plate speed, m/s
     std::uint16_t material = 0; ///< specimen material
     std::uint16_t tool_material = 0;
+    stacking packing = stacking::hcp; ///< 3D only
 
     void validate() const {
         floe::detail::require_positive("d", d);
@@ -102,7 +103,7 @@ specimen build_specimen(Sim& sim, const specimen_spec& spec) {
     out.per_row = static_cast<std::size_t>(std::floor(along / d + 1e-9));
     out.rows = rows_for_height(across, d);
     out.layers = D == 3 ? layers_for_thickness(spec.thickness, d) : 1;
-    auto sites = hex_sites(out.rows, out.per_row, out.layers, d);
+    auto sites = hex_sites(out.rows, out.per_row, out.layers, d, 0.0, 0.0, 0.0, spec.packing);
 
     double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin, zmax = -ymin, zmin = ymin;
     for (const auto& s : sites) {
