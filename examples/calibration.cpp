@@ -3,7 +3,7 @@
 // the Bohai Sea (E = 1 GPa, sigma_f 1.08 / 2.42 MPa, sigma_c 2.56 / 5.98 MPa): floe measures its
 // own ratios E_s/E_b, sigma_f/sigma_b, sigma_c/sigma_b at the particle size, derives E_b and
 // sigma_b for each test, runs the tests again and prints the strengths against the targets.
-//   calibration [--d 0.01] [--speed 0.02] [--E 1e9] [--sigma-f 1.08e6,2.42e6] [--sigma-c 2.56e6,5.98e6]
+//   calibration [--d 0.01] [--dim 2|3] [--speed 0.02] [--E 1e9] [--sigma-f 1.08e6,2.42e6] [--sigma-c 2.56e6,5.98e6]
 #include "common/calibrate.hpp"
 
 #include <fmt/format.h>
@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
             const std::string_view v = argv[++i];
             if (k == "--d") base.d = number("d", v);
             else if (k == "--speed") base.speed = number("speed", v);
+            else if (k == "--dim") base.dim = int(number("dim", v));
             else if (k == "--E") t.youngs = number("E", v);
             else if (k == "--sigma-f") pair("sigma-f", v, t.sigma_f_mean, t.sigma_f_max);
             else if (k == "--sigma-c") pair("sigma-c", v, t.sigma_c_mean, t.sigma_c_max);

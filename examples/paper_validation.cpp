@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -171,9 +172,12 @@ int main(int argc, char** argv) {
         }
         // series for the plots
         auto series = [&](const std::string& file, auto&& pick, auto&& x, auto&& y) {
-            std::ofstream f(dir / file);
+            std::vector<std::pair<double, std::string>> rows;
             for (const auto& r : results)
-                if (pick(r)) f << fmt::format("{:.6g} {}\n", x(r), y(r));
+                if (pick(r)) rows.emplace_back(x(r), y(r));
+            std::sort(rows.begin(), rows.end());
+            std::ofstream f(dir / file);
+            for (const auto& [xv, yv] : rows) f << fmt::format("{:.6g} {}\n", xv, yv);
         };
         const auto is = [](const char* study, test_kind k) {
             return [=](const result& r) {
