@@ -21,5 +21,10 @@
 #include <floe/integrate/velocity_verlet.hpp>
 
 #include <floe/measure/energy.hpp>
+#include <floe/measure/gauge.hpp>
+#include <floe/measure/load_curve.hpp>
+#include <floe/measure/specimen_test.hpp>
 #include <floe/scene/granular_box.hpp>
+#include <floe/scene/lattice.hpp>
+#include <floe/scene/specimen.hpp>
 #include <floe/simulation.hpp>

@@ -81,7 +81,7 @@ public:
         has_gravity_ = !g.isZero();
         refresh();
     }
-    /// Verlet skin, m. Default: 0.1 of the largest diameter at the first neighbour build.
+    /// Verlet skin, m. Default: 0.1 of the mean diameter at the first neighbour build.
     void set_skin(scalar skin) {
         detail::require_non_negative("skin", skin);
         skin_ = skin;
@@ -280,7 +280,10 @@ private:
 
     void prepare_neighbors() {
         if (!skin_set_) {
-            skin_ = scalar(0.2) * store_.max_radius();
+            // the mean, not the largest radius: a few large tools must not coarsen the list
+            double mean = 0.0;
+            for (scalar r : store_.radius()) mean += double(r);
+            skin_ = scalar(0.2 * mean / double(std::max<std::size_t>(store_.size(), 1)));
             nl_.set_skin(skin_);
             skin_set_ = true;
         }

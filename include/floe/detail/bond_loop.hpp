@@ -10,21 +10,29 @@
 /// i gets the opposite force and moment and its own arm, so momentum and angular momentum are
 /// conserved.
 ///
-/// Forms used by the loop (each symmetric under i <-> j, so the swap stays exact):
+/// Forms used by the loops (each symmetric under i <-> j, so the swap stays exact):
 ///   V = (v_j - v_i) - u x n,  u = a_i w_i + a_j w_j     (the two arm terms share one cross)
 ///   T_j = M - a_j (n x F_t),  T_i = -M - a_i (n x F_t)
-///   1 / |d| and 1 / (r_i + r_j) from one division, q = 1 / (|d| (r_i + r_j)).
+///   1 / |d| and s from one division, q = 1 / (|d| (r_i + r_j)): 1/|d| = q (r_i + r_j), s = |d|^2 q.
 /// In 2D with t = (-n_y, n_x): V . n = (v_j - v_i) . n and V . t = (v_j - v_i) . t - u_z
-/// (n . n = 1 up to round-off), so the stored scalars need no vector temporaries. The break
-/// test compares the law's stresses with the strengths directly; the ratios that pick the mode
-/// are only formed for a bond that breaks.
+/// (n . n = 1 up to round-off). In 3D the stored shear force and moment turn with the axis by
+/// Rodrigues' formula: first the rotation taking the old axis a to n (k = a x n, c = a . n:
+/// R v = c v + k x v + k (k . v) / (1 + c)), then the mean spin phi = (w_i + w_j) . n dt / 2
+/// about n (R v = cos(phi) v + sin(phi) n x v + (1 - cos(phi)) (n . v) n).
+///
+/// Speed (see the loops): two bonds per iteration in the lanes of a `pack2` (bit for bit the
+/// scalar arithmetic, the forces added lane 0 first, so in bond order); the geometry, with its
+/// square root and division, in a pass of its own over a chunk of bonds before the update; a
+/// division-free screen in front of the law's breakage test.
 #pragma once
 
 #include <floe/bond/parallel_bond.hpp>
+#include <floe/detail/pack.hpp>
 #include <floe/store/bond_store.hpp>
 #include <floe/store/particle_store.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -32,39 +40,39 @@
 
 namespace floe::detail {
 
-/// Rotates v by the rotation that takes unit vector a to unit vector b (Rodrigues, with
-/// k = a x b, c = a . b: R v = c v + k x v + k (k . v) / (1 + c)).
-template <class V>
-[[nodiscard]] inline V rotate_between(const V& a, const V& b, const V& v) noexcept {
-    using S = typename V::Scalar;
-    const V k(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]);
-    const S c = a.dot(b);
-    if (c <= S(-0.999999)) return -v; // axis flipped in one step: cannot happen with a stable dt
-    const V kxv(k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2], k[0] * v[1] - k[1] * v[0]);
-    return c * v + kxv + k * (k.dot(v) / (S(1) + c));
-}
-
-/// Rotates v about unit axis n by angle phi (small angles; exact Rodrigues).
-template <class V>
-[[nodiscard]] inline V rotate_about(const V& n, typename V::Scalar phi, const V& v) noexcept {
-    using S = typename V::Scalar;
-    const S c = std::cos(phi), s = std::sin(phi);
-    const V nxv(n[1] * v[2] - n[2] * v[1], n[2] * v[0] - n[0] * v[2], n[0] * v[1] - n[1] * v[0]);
-    return c * v + s * nxv + (S(1) - c) * n.dot(v) * n;
-}
-
 /// sin(phi) and 1 - cos(phi). Below |phi| = 1/64 (the spin of a bond in one stable step is far
-/// smaller) by their Taylor series, whose first omitted terms, phi^9/9! and phi^10/10!, lie
-/// below 1e-22 relative there; above by std::sin and std::cos.
+/// smaller) by their Taylor series, whose first omitted terms, phi^11/11! and phi^10/10!, lie
+/// below 1e-20 relative there; above by std::sin and std::cos.
 template <class S>
 inline void sin_one_minus_cos(S phi, S& sin_phi, S& one_minus_cos) noexcept {
     const S p2 = phi * phi;
     if (p2 < S(1) / S(4096)) {
-        sin_phi = phi * (S(1) - p2 / S(6) * (S(1) - p2 / S(20) * (S(1) - p2 / S(42) * (S(1) - p2 / S(72)))));
-        one_minus_cos = p2 / S(2) * (S(1) - p2 / S(12) * (S(1) - p2 / S(30) * (S(1) - p2 / S(56))));
+        // Horner with the reciprocals as constants (a division each would cost more than the rest)
+        constexpr S c6 = S(1) / S(6), c20 = S(1) / S(20), c42 = S(1) / S(42), c72 = S(1) / S(72);
+        constexpr S c12 = S(1) / S(12), c30 = S(1) / S(30), c56 = S(1) / S(56);
+        sin_phi = phi * (S(1) - p2 * c6 * (S(1) - p2 * c20 * (S(1) - p2 * c42 * (S(1) - p2 * c72))));
+        one_minus_cos = S(0.5) * p2 * (S(1) - p2 * c12 * (S(1) - p2 * c30 * (S(1) - p2 * c56)));
     } else {
         sin_phi = std::sin(phi);
         one_minus_cos = S(1) - std::cos(phi);
+    }
+}
+
+/// `sin_one_minus_cos` lane by lane: the series on both lanes when both angles are small.
+template <class S>
+inline void sin_one_minus_cos(pack2<S> phi, pack2<S>& sin_phi, pack2<S>& one_minus_cos) noexcept {
+    const pack2<S> p2 = phi * phi;
+    if ((p2 < pack2<S>(S(1) / S(4096))).lane(0) && (p2 < pack2<S>(S(1) / S(4096))).lane(1)) [[likely]] {
+        const pack2<S> c6(S(1) / S(6)), c20(S(1) / S(20)), c42(S(1) / S(42)), c72(S(1) / S(72));
+        const pack2<S> c12(S(1) / S(12)), c30(S(1) / S(30)), c56(S(1) / S(56)), one(S(1)), half(S(0.5));
+        sin_phi = phi * (one - p2 * c6 * (one - p2 * c20 * (one - p2 * c42 * (one - p2 * c72))));
+        one_minus_cos = half * p2 * (one - p2 * c12 * (one - p2 * c30 * (one - p2 * c56)));
+    } else {
+        S s0, s1, o0, o1;
+        sin_one_minus_cos(phi.lane(0), s0, o0);
+        sin_one_minus_cos(phi.lane(1), s1, o1);
+        sin_phi = pack2<S>(s0, s1);
+        one_minus_cos = pack2<S>(o0, o1);
     }
 }
 
@@ -74,26 +82,40 @@ namespace bond_loop_detail {
 /// law's quotients by a few ulp of the largest term, far below this.
 inline constexpr double screen_margin = 1e-12;
 
-/// Bonds per chunk of the two-pass loops: the chunk's geometry stays in L1.
+/// Bonds per chunk of the multi-pass loops: the chunk's geometry stays in L1.
 inline constexpr std::size_t bond_chunk = 256;
 
-/// False only when the bond is certainly below both strengths. For the parallel bond,
-/// sigma = F_n / S + M_b / W_b > sigma_b is multiplied out by S W_b > 0 (and tau likewise by
-/// S W_p), so the common case needs no division; a bond within the margin of a strength, and
-/// every bond of another law, gets the law's own test.
-template <class Law, class S>
-[[nodiscard]] inline bool may_break(S fn, S ft_abs, S m_bend_abs, S m_twist_abs, S area, S bend, S polar, S sigma_max,
-                                    S tau_max) noexcept {
+/// False only when the bond is certainly below both strengths (lane-wise for a `pack2`). For the
+/// parallel bond, sigma = F_n / S + M_b / W_b > sigma_b is multiplied out by S W_b > 0 (and tau
+/// likewise by S W_p), so the common case needs no division; a bond within the margin of a
+/// strength, and every bond of another law, gets the law's own test. `Twist` false: the plane
+/// case, M_tw = 0 and tau = |F_t| / S.
+template <class Law, bool Twist, class V>
+[[nodiscard]] inline auto may_break(V fn, V ft_abs, V m_bend_abs, V m_twist_abs, V area, V bend, V polar, V sigma_max,
+                                    V tau_max) noexcept {
     if constexpr (std::is_same_v<Law, bond::parallel_bond>) {
-        const S eps = static_cast<S>(screen_margin);
-        const S a = fn * bend, m = m_bend_abs * area, rs = sigma_max * area * bend;
-        const S t = ft_abs * polar, tw = m_twist_abs * area, rt = tau_max * area * polar;
+        using std::abs;
+        const V eps(screen_margin);
+        const V a = fn * bend, m = m_bend_abs * area, rs = sigma_max * area * bend;
         // NaN stresses compare false in the law's test too
-        return (a + m) + eps * (std::abs(a) + m + rs) > rs || (t + tw) + eps * (t + tw + rt) > rt;
+        const auto tension = (a + m) + eps * (abs(a) + m + rs) > rs;
+        const auto shear = [&] {
+            if constexpr (Twist) {
+                const V t = ft_abs * polar, tw = m_twist_abs * area, rt = tau_max * area * polar;
+                return (t + tw) + eps * (t + tw + rt) > rt;
+            } else {
+                (void)m_twist_abs, (void)polar;
+                const V rt = tau_max * area;
+                return ft_abs + eps * (ft_abs + rt) > rt;
+            }
+        }();
+        if constexpr (std::is_floating_point_v<V>) return tension || shear;
+        else return tension | shear;
     } else {
         (void)fn, (void)ft_abs, (void)m_bend_abs, (void)m_twist_abs, (void)area, (void)bend, (void)polar;
         (void)sigma_max, (void)tau_max;
-        return true;
+        if constexpr (std::is_floating_point_v<V>) return true;
+        else return V::mask::from(true, true);
     }
 }
 
@@ -106,10 +128,14 @@ inline void report_break(bond_store<S, D>& bs, std::size_t b, const Stress& st, 
     bs.break_bond(b);
 }
 
+/// The 2D loop, two bonds per iteration in the lanes of a `pack2` (lane l is bond b + l). Forces
+/// are added lane 0 first, so the sums come out as a one-bond loop would give them.
 template <class Dim, class Law, class OnBreak>
 void bond_forces_2d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 2>& bs, typename Dim::scalar dt,
                     OnBreak& on_break) {
     using S = typename Dim::scalar;
+    using P = pack2<S>;
+    using M = typename P::mask;
     const std::size_t nbonds = bs.size();
     const std::uint32_t* const bi = bs.first().data();
     const std::uint32_t* const bj = bs.second().data();
@@ -134,61 +160,100 @@ void bond_forces_2d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 2>&
     S* const f0 = p.f(0).data();
     S* const f1 = p.f(1).data();
     S* const tz = p.torque(0).data();
+    const P pdt(dt);
 
-    // two passes over chunks of bonds: the geometry (one sqrt and one division per bond, a long
-    // dependency chain) in a short loop body, so many bonds are in flight at once, then the
+    // two passes over chunks of bonds: the geometry (a square root and a division per bond, a
+    // long dependency chain) in a short loop body, so many bonds are in flight at once, then the
     // update and the forces
-    S nx_[bond_chunk], ny_[bond_chunk], s_[bond_chunk];
-    for (std::size_t b0 = 0; b0 < nbonds; b0 += bond_chunk) {
-        const std::size_t m = std::min(bond_chunk, nbonds - b0);
-        for (std::size_t c = 0; c < m; ++c) {
-            const std::size_t b = b0 + c, i = bi[b], j = bj[b];
-            const S dx = x0[j] - x0[i], dy = x1[j] - x1[i];
-            const S dist2 = dx * dx + dy * dy;
-            const S dist = std::sqrt(dist2);
-            const S rsum = rad[i] + rad[j];
-            const S q = S(1) / (dist * rsum);
-            const S inv_dist = q * rsum;
-            nx_[c] = dx * inv_dist;
-            ny_[c] = dy * inv_dist;
-            s_[c] = dist2 * q; // |d| / (r_i + r_j)
+    alignas(16) S nx_[bond_chunk], ny_[bond_chunk], s_[bond_chunk];
+    for (std::size_t c0 = 0; c0 < nbonds; c0 += bond_chunk) {
+        const std::size_t m = std::min(bond_chunk, nbonds - c0);
+        for (std::size_t e = 0; e < m; e += 2) { // bonds c0 + e and c0 + e + 1 (the last one twice)
+            const std::size_t b = c0 + e, b1 = e + 1 < m ? b + 1 : b;
+            const std::size_t i0 = bi[b], j0 = bj[b], i1 = bi[b1], j1 = bj[b1];
+            const P dx = P::gather(x0, j0, j1) - P::gather(x0, i0, i1);
+            const P dy = P::gather(x1, j0, j1) - P::gather(x1, i0, i1);
+            const P dist2 = dx * dx + dy * dy;
+            const P dist = sqrt(dist2);
+            const P rsum = P::gather(rad, i0, i1) + P::gather(rad, j0, j1);
+            const P q = P(S(1)) / (dist * rsum);
+            const P inv_dist = q * rsum;
+            (dx * inv_dist).store(nx_ + e);
+            (dy * inv_dist).store(ny_ + e);
+            (dist2 * q).store(s_ + e); // |d| / (r_i + r_j)
         }
-        for (std::size_t c = 0; c < m; ++c) {
-            const std::size_t b = b0 + c;
-            if (!alive[b]) continue;
-            const std::size_t i = bi[b], j = bj[b];
-            const S nx = nx_[c], ny = ny_[c];
-            const S ai = rad[i] * s_[c], aj = rad[j] * s_[c];
-            const S wi = w[i], wj = w[j];
-            const S dvx = v0[j] - v0[i], dvy = v1[j] - v1[i];
-            const S un = dvx * nx + dvy * ny;
-            const S ut = (dvy * nx - dvx * ny) - (ai * wi + aj * wj);
+        for (std::size_t e = 0; e < m; e += 2) {
+            // a last odd bond runs in both lanes; lane 1 is then dropped
+            const std::size_t b = c0 + e;
+            const bool two = e + 1 < m;
+            const bool on0 = alive[b] != 0, on1 = two && alive[b + 1] != 0;
+            if (!on0 && !on1) continue;
+            const std::size_t b1 = two ? b + 1 : b;
+            const std::size_t i0 = bi[b], j0 = bj[b], i1 = bi[b1], j1 = bj[b1];
+            const auto at_i = [&](const S* a) { return P::gather(a, i0, i1); };
+            const auto at_j = [&](const S* a) { return P::gather(a, j0, j1); };
+            const auto own = [&](const S* a) { return two ? P::load(a + b) : P(a[b]); };
 
-            const S fnb = fn[b] + kna[b] * un * dt;
-            const S ftb = ft[b] - kta[b] * ut * dt;
-            const S mzb = mz[b] - kni[b] * ((wj - wi) * dt);
-            fn[b] = fnb;
-            ft[b] = ftb;
-            mz[b] = mzb;
+            const P nx = P::load(nx_ + e), ny = P::load(ny_ + e), s = P::load(s_ + e);
+            const P ai = at_i(rad) * s, aj = at_j(rad) * s;
+            const P wi = at_i(w), wj = at_j(w);
+            const P dvx = at_j(v0) - at_i(v0), dvy = at_j(v1) - at_i(v1);
+            const P un = dvx * nx + dvy * ny;
+            const P ut = (dvy * nx - dvx * ny) - (ai * wi + aj * wj);
+
+            const P fnb = own(fn) + own(kna) * un * pdt;
+            const P ftb = own(ft) - own(kta) * ut * pdt;
+            const P mzb = own(mz) - own(kni) * ((wj - wi) * pdt);
+            if (on0 && on1) {
+                fnb.store(fn + b);
+                ftb.store(ft + b);
+                mzb.store(mz + b);
+            } else {
+                const int l = on0 ? 0 : 1;
+                fn[b + std::size_t(l)] = fnb.lane(l);
+                ft[b + std::size_t(l)] = ftb.lane(l);
+                mz[b + std::size_t(l)] = mzb.lane(l);
+            }
 
             // no twist in 2D: M_tw = 0 over a unit modulus adds nothing to tau
-            const S ft_abs = std::abs(ftb), mz_abs = std::abs(mzb);
-            if (may_break<Law>(fnb, ft_abs, mz_abs, S(0), area[b], bend[b], S(1), smax[b], tmax[b])) [[unlikely]] {
-                const auto st = Law::stress(fnb, ft_abs, mz_abs, S(0), area[b], bend[b], S(1));
-                if (st.sigma > smax[b] || st.tau > tmax[b]) {
-                    report_break(bs, b, st, on_break);
-                    continue;
+            const P ft_abs = abs(ftb), mz_abs = abs(mzb);
+            bool apply[2] = {on0, on1};
+            const M risky = may_break<Law, false>(fnb, ft_abs, mz_abs, P(S(0)), own(area), own(bend), P(S(1)),
+                                                  own(smax), own(tmax)) &
+                            M::from(on0, on1);
+            if (risky.any()) [[unlikely]] {
+                for (int l = 0; l < 2; ++l) {
+                    if (!risky.lane(l)) continue;
+                    const std::size_t bl = b + std::size_t(l);
+                    const auto st =
+                        Law::stress(fnb.lane(l), ft_abs.lane(l), mz_abs.lane(l), S(0), area[bl], bend[bl], S(1));
+                    if (st.sigma > smax[bl] || st.tau > tmax[bl]) {
+                        report_break(bs, bl, st, on_break);
+                        apply[l] = false;
+                    }
                 }
             }
 
-            const S fx = -fnb * nx - ftb * ny; // -F_n n + F_t t
-            const S fy = -fnb * ny + ftb * nx;
-            f0[j] += fx;
-            f1[j] += fy;
-            f0[i] -= fx;
-            f1[i] -= fy;
-            tz[j] += mzb - aj * ftb;
-            tz[i] += -ai * ftb - mzb;
+            const P fx = -fnb * nx - ftb * ny; // -F_n n + F_t t
+            const P fy = -fnb * ny + ftb * nx;
+            const P tj = mzb - aj * ftb;
+            const P ti = -ai * ftb - mzb;
+            if (apply[0]) {
+                f0[j0] += fx.lane(0);
+                f1[j0] += fy.lane(0);
+                f0[i0] -= fx.lane(0);
+                f1[i0] -= fy.lane(0);
+                tz[j0] += tj.lane(0);
+                tz[i0] += ti.lane(0);
+            }
+            if (apply[1]) {
+                f0[j1] += fx.lane(1);
+                f1[j1] += fy.lane(1);
+                f0[i1] -= fx.lane(1);
+                f1[i1] -= fy.lane(1);
+                tz[j1] += tj.lane(1);
+                tz[i1] += ti.lane(1);
+            }
         }
     }
 }
@@ -228,113 +293,172 @@ void bond_forces_3d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 3>&
         f[c] = p.f(c).data();
         t[c] = p.torque(c).data();
     }
-    const auto cross = [](const S* a, const S* b, S* out) {
-        out[0] = a[1] * b[2] - a[2] * b[1];
-        out[1] = a[2] * b[0] - a[0] * b[2];
-        out[2] = a[0] * b[1] - a[1] * b[0];
+    using P = pack2<S>;
+    using M = typename P::mask;
+    using V3 = std::array<P, 3>;
+    const auto cross = [](const V3& a, const V3& b) {
+        return V3{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
     };
-    const auto dot = [](const S* a, const S* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+    const auto dot = [](const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+    const P pdt(dt), one(S(1)), half(S(0.5));
 
-    for (std::size_t b = 0; b < nbonds; ++b) {
-        if (!alive[b]) continue;
-        const std::size_t i = bi[b], j = bj[b];
-        S d[3];
-        for (int c = 0; c < 3; ++c) d[c] = x[c][j] - x[c][i];
-        const S dist2 = dot(d, d);
-        const S dist = std::sqrt(dist2);
-        const S rsum = rad[i] + rad[j];
-        const S q = S(1) / (dist * rsum);
-        const S inv_dist = q * rsum;
-        const S s = dist2 * q; // |d| / (r_i + r_j)
-        const S ai = rad[i] * s, aj = rad[j] * s;
-        S n[3], wi[3], wj[3], u[3], dw[3], vel[3];
-        for (int c = 0; c < 3; ++c) {
-            n[c] = d[c] * inv_dist;
-            wi[c] = w[c][i];
-            wj[c] = w[c][j];
-            u[c] = ai * wi[c] + aj * wj[c];
-            dw[c] = (wj[c] - wi[c]) * dt;
+    // three passes over chunks of bonds, two bonds per iteration in the lanes of a pack2 (see the
+    // 2D loop): geometry; history update; stress check and forces (reading back the history just
+    // stored, from L1). Short bodies keep many bonds in flight.
+    alignas(16) S n_[3][bond_chunk], s_[bond_chunk];
+    for (std::size_t c0 = 0; c0 < nbonds; c0 += bond_chunk) {
+        const std::size_t m = std::min(bond_chunk, nbonds - c0);
+        for (std::size_t e = 0; e < m; e += 2) { // bonds c0 + e and c0 + e + 1 (the last one twice)
+            const std::size_t b = c0 + e, b1 = e + 1 < m ? b + 1 : b;
+            const std::size_t i0 = bi[b], j0 = bj[b], i1 = bi[b1], j1 = bj[b1];
+            V3 d;
+            for (int c = 0; c < 3; ++c) d[c] = P::gather(x[c], j0, j1) - P::gather(x[c], i0, i1);
+            const P dist2 = dot(d, d);
+            const P dist = sqrt(dist2);
+            const P rsum = P::gather(rad, i0, i1) + P::gather(rad, j0, j1);
+            const P q = one / (dist * rsum);
+            const P inv_dist = q * rsum;
+            for (int c = 0; c < 3; ++c) (d[c] * inv_dist).store(n_[c] + e);
+            (dist2 * q).store(s_ + e); // |d| / (r_i + r_j)
         }
-        S uxn[3];
-        cross(u, n, uxn);
-        for (int c = 0; c < 3; ++c) vel[c] = (v[c][j] - v[c][i]) - uxn[c];
+        for (std::size_t e = 0; e < m; e += 2) {
+            const std::size_t b = c0 + e;
+            const bool two = e + 1 < m;
+            const bool on0 = alive[b] != 0, on1 = two && alive[b + 1] != 0;
+            if (!on0 && !on1) continue;
+            const std::size_t b1 = two ? b + 1 : b;
+            const std::size_t i0 = bi[b], j0 = bj[b], i1 = bi[b1], j1 = bj[b1];
+            const auto own = [&](const S* a) { return two ? P::load(a + b) : P(a[b]); };
+            const P s = P::load(s_ + e);
+            const P ai = P::gather(rad, i0, i1) * s, aj = P::gather(rad, j0, j1) * s;
+            V3 n, wi, wj, u, dw, dv;
+            for (int c = 0; c < 3; ++c) {
+                n[c] = P::load(n_[c] + e);
+                wi[c] = P::gather(w[c], i0, i1);
+                wj[c] = P::gather(w[c], j0, j1);
+                u[c] = ai * wi[c] + aj * wj[c];
+                dw[c] = (wj[c] - wi[c]) * pdt;
+                dv[c] = P::gather(v[c], j0, j1) - P::gather(v[c], i0, i1);
+            }
+            const V3 uxn = cross(u, n);
+            V3 vel;
+            for (int c = 0; c < 3; ++c) vel[c] = dv[c] - uxn[c];
 
-        S old_n[3], fv[3], mv[3];
-        for (int c = 0; c < 3; ++c) {
-            old_n[c] = ax[c][b];
-            fv[c] = fs[c][b];
-            mv[c] = ms[c][b];
-        }
-        // turn the stored shear force and moment with the axis: old n -> n (Rodrigues with
-        // k = old x n, c = old . n), then by the mean spin about n
-        S k[3];
-        cross(old_n, n, k);
-        const S cb = dot(old_n, n);
-        if (cb <= S(-0.999999)) [[unlikely]] { // axis flipped in one step: cannot happen with a stable dt
+            V3 old_n, fv, mv;
             for (int c = 0; c < 3; ++c) {
-                fv[c] = -fv[c];
-                mv[c] = -mv[c];
+                old_n[c] = own(ax[c]);
+                fv[c] = own(fs[c]);
+                mv[c] = own(ms[c]);
             }
-        } else {
-            const S inv1c = S(1) / (S(1) + cb);
-            S kxf[3], kxm[3];
-            cross(k, fv, kxf);
-            cross(k, mv, kxm);
-            const S kf = dot(k, fv) * inv1c, km = dot(k, mv) * inv1c;
+            // turn the stored shear force and moment with the axis: old n -> n (Rodrigues with
+            // k = old x n, c = old . n), then by the mean spin about n
+            {
+                const V3 k = cross(old_n, n);
+                const P cb = dot(old_n, n);
+                // axis flipped in one step (cannot happen with a stable dt): -v
+                const M flip = cb <= P(S(-0.999999));
+                const P inv1c = one / (one + cb);
+                const V3 kxf = cross(k, fv), kxm = cross(k, mv);
+                const P kf = dot(k, fv) * inv1c, km = dot(k, mv) * inv1c;
+                for (int c = 0; c < 3; ++c) {
+                    fv[c] = select(flip, -fv[c], cb * fv[c] + kxf[c] + k[c] * kf);
+                    mv[c] = select(flip, -mv[c], cb * mv[c] + kxm[c] + k[c] * km);
+                }
+            }
+            {
+                V3 wsum;
+                for (int c = 0; c < 3; ++c) wsum[c] = wi[c] + wj[c];
+                const P spin = half * dot(wsum, n) * pdt;
+                P sn, omc;
+                sin_one_minus_cos(spin, sn, omc);
+                const P cs = one - omc;
+                const V3 nxf = cross(n, fv), nxm = cross(n, mv);
+                const P nf = omc * dot(n, fv), nm = omc * dot(n, mv);
+                for (int c = 0; c < 3; ++c) {
+                    fv[c] = cs * fv[c] + sn * nxf[c] + nf * n[c];
+                    mv[c] = cs * mv[c] + sn * nxm[c] + nm * n[c];
+                }
+            }
+            const P un = dot(vel, n);
+            const P fnb = own(fn) + own(kna) * un * pdt;
+            const P kt = own(kta);
+            for (int c = 0; c < 3; ++c) fv[c] = fv[c] - kt * (vel[c] - un * n[c]) * pdt;
+            const P fdn = dot(fv, n);
+            for (int c = 0; c < 3; ++c) fv[c] = fv[c] - fdn * n[c]; // keep it in the section plane
+            const P dtw = dot(dw, n);
+            const P kb = own(kni), ktw = own(ktj);
+            for (int c = 0; c < 3; ++c) mv[c] = mv[c] - (kb * (dw[c] - dtw * n[c]) + ktw * dtw * n[c]);
+            const auto put = [&](S* a, P val) {
+                if (on0 && on1) {
+                    val.store(a + b);
+                } else {
+                    const int l = on0 ? 0 : 1;
+                    a[b + std::size_t(l)] = val.lane(l);
+                }
+            };
+            put(fn, fnb);
             for (int c = 0; c < 3; ++c) {
-                fv[c] = cb * fv[c] + kxf[c] + k[c] * kf;
-                mv[c] = cb * mv[c] + kxm[c] + k[c] * km;
+                put(ax[c], n[c]);
+                put(fs[c], fv[c]);
+                put(ms[c], mv[c]);
             }
         }
-        {
-            S wsum[3];
-            for (int c = 0; c < 3; ++c) wsum[c] = wi[c] + wj[c];
-            const S spin = S(0.5) * dot(wsum, n) * dt;
-            S sn, omc;
-            sin_one_minus_cos(spin, sn, omc);
-            const S cs = S(1) - omc;
-            S nxf[3], nxm[3];
-            cross(n, fv, nxf);
-            cross(n, mv, nxm);
-            const S nf = omc * dot(n, fv), nm = omc * dot(n, mv);
+        for (std::size_t e = 0; e < m; e += 2) {
+            const std::size_t b = c0 + e;
+            const bool two = e + 1 < m;
+            const bool on0 = alive[b] != 0, on1 = two && alive[b + 1] != 0;
+            if (!on0 && !on1) continue;
+            const std::size_t b1 = two ? b + 1 : b;
+            const std::size_t i0 = bi[b], j0 = bj[b], i1 = bi[b1], j1 = bj[b1];
+            const auto own = [&](const S* a) { return two ? P::load(a + b) : P(a[b]); };
+            const P s = P::load(s_ + e);
+            const P ai = P::gather(rad, i0, i1) * s, aj = P::gather(rad, j0, j1) * s;
+            const P fnb = own(fn);
+            V3 n, fv, mv;
             for (int c = 0; c < 3; ++c) {
-                fv[c] = cs * fv[c] + sn * nxf[c] + nf * n[c];
-                mv[c] = cs * mv[c] + sn * nxm[c] + nm * n[c];
+                n[c] = P::load(n_[c] + e);
+                fv[c] = own(fs[c]);
+                mv[c] = own(ms[c]);
             }
-        }
-        const S un = dot(vel, n);
-        fn[b] += kna[b] * un * dt;
-        const S fnb = fn[b];
-        for (int c = 0; c < 3; ++c) fv[c] -= kta[b] * (vel[c] - un * n[c]) * dt;
-        const S fdn = dot(fv, n);
-        for (int c = 0; c < 3; ++c) fv[c] -= fdn * n[c]; // keep it in the section plane
-        const S dtw = dot(dw, n);
-        for (int c = 0; c < 3; ++c) mv[c] -= kni[b] * (dw[c] - dtw * n[c]) + ktj[b] * dtw * n[c];
-        for (int c = 0; c < 3; ++c) {
-            ax[c][b] = n[c];
-            fs[c][b] = fv[c];
-            ms[c][b] = mv[c];
-        }
-        const S mtw = dot(mv, n);
-        S mb[3];
-        for (int c = 0; c < 3; ++c) mb[c] = mv[c] - mtw * n[c];
-        const S ft_abs = std::sqrt(dot(fv, fv)), mb_abs = std::sqrt(dot(mb, mb)), mtw_abs = std::abs(mtw);
-        if (may_break<Law>(fnb, ft_abs, mb_abs, mtw_abs, area[b], bend[b], polar[b], smax[b], tmax[b])) [[unlikely]] {
-            const auto st = Law::stress(fnb, ft_abs, mb_abs, mtw_abs, area[b], bend[b], polar[b]);
-            if (st.sigma > smax[b] || st.tau > tmax[b]) {
-                report_break(bs, b, st, on_break);
-                continue;
+            const P mtw = dot(mv, n);
+            V3 mb;
+            for (int c = 0; c < 3; ++c) mb[c] = mv[c] - mtw * n[c];
+            const P ft_abs = sqrt(dot(fv, fv)), mb_abs = sqrt(dot(mb, mb)), mtw_abs = abs(mtw);
+            bool apply[2] = {on0, on1};
+            const M risky = may_break<Law, true>(fnb, ft_abs, mb_abs, mtw_abs, own(area), own(bend), own(polar),
+                                                 own(smax), own(tmax)) &
+                            M::from(on0, on1);
+            if (risky.any()) [[unlikely]] {
+                for (int l = 0; l < 2; ++l) {
+                    if (!risky.lane(l)) continue;
+                    const std::size_t bl = b + std::size_t(l);
+                    const auto st = Law::stress(fnb.lane(l), ft_abs.lane(l), mb_abs.lane(l), mtw_abs.lane(l), area[bl],
+                                                bend[bl], polar[bl]);
+                    if (st.sigma > smax[bl] || st.tau > tmax[bl]) {
+                        report_break(bs, bl, st, on_break);
+                        apply[l] = false;
+                    }
+                }
             }
-        }
 
-        S nxf[3];
-        cross(n, fv, nxf);
-        for (int c = 0; c < 3; ++c) {
-            const S fj = -fnb * n[c] + fv[c];
-            f[c][j] += fj;
-            f[c][i] -= fj;
-            t[c][j] += mv[c] - aj * nxf[c];
-            t[c][i] += -ai * nxf[c] - mv[c];
+            // force on j: -F_n n + F_t; torques T_j = M - a_j (n x F_t), T_i = -M - a_i (n x F_t)
+            const V3 nxf = cross(n, fv);
+            V3 fj, tj, ti;
+            for (int c = 0; c < 3; ++c) {
+                fj[c] = -fnb * n[c] + fv[c];
+                tj[c] = mv[c] - aj * nxf[c];
+                ti[c] = -ai * nxf[c] - mv[c];
+            }
+            const std::size_t pi[2] = {i0, i1}, pj[2] = {j0, j1};
+            for (int l = 0; l < 2; ++l) {
+                if (!apply[l]) continue;
+                for (int c = 0; c < 3; ++c) {
+                    f[c][pj[l]] += fj[c].lane(l);
+                    f[c][pi[l]] -= fj[c].lane(l);
+                    t[c][pj[l]] += tj[c].lane(l);
+                    t[c][pi[l]] += ti[c].lane(l);
+                }
+            }
         }
     }
 }

@@ -17,12 +17,16 @@
 /// |F_t| > mu F_n the force is scaled to the cap and xi reset to match it:
 /// xi = -(F_t + gamma_t v_t) / k_t.
 ///
-/// The loop reads the particle fields through raw pointers taken once (the store does not
-/// change size during the loop) and shares one division among 1/|d| and R* = r_i r_j / (r_i + r_j).
+/// Speed: the particle fields are read through raw pointers taken once (the store does not
+/// change size during the loop); 1/|d|, 1/(r_i + r_j) (for R* = r_i r_j / (r_i + r_j)) and
+/// m* = 1/(1/m_i + 1/m_j) come from one division; the touching pairs go through the stages
+/// described at `contact_forces`, two at a time in the lanes of a `pack2` where the loop's own
+/// square roots and divisions are.
 #pragma once
 
 #include <floe/contact/pair.hpp>
 #include <floe/core/material.hpp>
+#include <floe/detail/pack.hpp>
 #include <floe/neighbor/verlet_list.hpp>
 #include <floe/store/particle_store.hpp>
 
@@ -44,28 +48,43 @@ template <class S>
     return s > S(0) ? S(1) / s : mi * mj / (mi + mj);
 }
 
-/// Touching pairs per chunk of the staged contact loop; a chunk's scratch (about 24 doubles a
-/// pair in 3D) stays in L1.
+/// Touching pairs per chunk of the staged contact loop (even, for the two lanes); a chunk's
+/// scratch, about 20 values a pair, stays in L1.
 inline constexpr std::size_t contact_chunk = 128;
 
 /// Scratch of one chunk: the touching pairs found by the first stage and what the second stage
-/// derives for them.
+/// derives for them. One extra entry, so the last lane pair of an odd chunk reads defined data.
 template <class S, int D>
 struct contact_scratch {
-    std::uint32_t slot[contact_chunk], first[contact_chunk], second[contact_chunk];
-    S d[D][contact_chunk], dist2[contact_chunk];
-    S nrm[D][contact_chunk], ai[contact_chunk], aj[contact_chunk];
-    contact::contact_coeffs<S> coeffs[contact_chunk];
+    static constexpr std::size_t n = contact_chunk + 2;
+    std::uint32_t slot[n], first[n], second[n];
+    alignas(16) S d[D][n];
+    alignas(16) S dist2[n];
+    alignas(16) S nrm[D][n];
+    alignas(16) S ai[n];
+    alignas(16) S aj[n];
+    alignas(16) S delta[n];
+    alignas(16) S r_eff[n];
+    alignas(16) S m_eff[n];
+    alignas(16) S f_elastic[n];
+    alignas(16) S gamma_n[n];
+    alignas(16) S k_t[n];
+    alignas(16) S gamma_t[n];
+    alignas(16) S hist[D][n]; ///< the stored spring, then the updated one
+    alignas(16) S ft[D][n];
+    alignas(16) S fn[n];
 };
 
 /// Adds contact forces and torques to `p`; returns the number of touching pairs. Slots with
 /// `skip[k]` set (bonded pairs when contacts between bonded particles are off) are passed over.
 ///
-/// Three stages over chunks of touching pairs, in list order (so forces add up in the same order
-/// as a single loop would): find the touching pairs (and clear the history of the others), then
-/// the geometry and the law's coefficients (a chain of square roots), then velocities,
-/// tangential spring, Coulomb cap and forces. Short loop bodies keep many pairs in flight where
-/// one long body would wait on each pair's chain of square roots and divisions.
+/// Stages over chunks of touching pairs, in list order (so forces add up in the order a single
+/// loop gives): 1. find the touching pairs (and clear the history of the others); 2. their
+/// geometry, two pairs at a time in the lanes of a `pack2`; 3. the law's coefficients, one pair
+/// at a time, run a few pairs ahead inside the loop of 4. relative velocity, normal force and
+/// tangential spring; 5. Coulomb cap and forces, two pairs at a time, lane 0 first. Short loop
+/// bodies keep many pairs in flight where one long body would wait on each pair's chain of
+/// square roots and divisions, and the lanes halve the cost of those.
 template <class Dim, class Law>
 std::size_t contact_forces(particle_store<Dim>& p, const Law& law,
                            const neighbor::verlet_list<typename Dim::scalar, Dim::dim>& nl,
@@ -74,6 +93,8 @@ std::size_t contact_forces(particle_store<Dim>& p, const Law& law,
                            std::size_t n_materials, typename Dim::scalar dt,
                            std::span<const std::uint8_t> skip = {}) noexcept {
     using S = typename Dim::scalar;
+    using P = pack2<S>;
+    using M = typename P::mask;
     constexpr int D = Dim::dim;
     constexpr int R = Dim::rot_dim;
     const std::uint32_t* const off = nl.offsets().data();
@@ -101,139 +122,201 @@ std::size_t contact_forces(particle_store<Dim>& p, const Law& law,
         t[c] = p.torque(c).data();
     }
     const S mu = law.template friction<S>();
+    const P pdt(dt), pmu(mu), zero(S(0)), one(S(1)), half(S(0.5));
     std::size_t touching = 0;
     contact_scratch<S, D> sc;
 
-    // stages 2 and 3 on the m touching pairs gathered in sc
+    // stages 2 to 5 on the m touching pairs gathered in sc
     const auto flush = [&](std::size_t m) {
-        for (std::size_t e = 0; e < m; ++e) {
-            const std::size_t i = sc.first[e], j = sc.second[e];
-            const S ri = rad[i], rj = rad[j];
-            const S rsum = ri + rj;
-            const S dist = std::sqrt(sc.dist2[e]);
-            // 1/|d|, 1/(r_i + r_j) and m* = 1/(1/m_i + 1/m_j) from one division
-            const S ims = im[i] + im[j];
-            S inv_dist, inv_rsum, m_eff;
-            if (ims > S(0)) [[likely]] {
-                const S q = S(1) / (dist * rsum * ims);
+        if (m == 0) return;
+        if (m % 2 != 0) { // pad with a copy of the last pair; its lane is never applied
+            sc.slot[m] = sc.slot[m - 1];
+            sc.first[m] = sc.first[m - 1];
+            sc.second[m] = sc.second[m - 1];
+            for (int c = 0; c < D; ++c) {
+                sc.d[c][m] = sc.d[c][m - 1];
+                sc.hist[c][m] = sc.hist[c][m - 1];
+            }
+            sc.dist2[m] = sc.dist2[m - 1];
+        }
+        // stage 2: geometry; 1/|d|, 1/(r_i + r_j) and m* = 1/(1/m_i + 1/m_j) from one division
+        for (std::size_t e = 0; e < m; e += 2) {
+            const std::size_t i0 = sc.first[e], i1 = sc.first[e + 1];
+            const std::size_t j0 = sc.second[e], j1 = sc.second[e + 1];
+            const P ri = P::gather(rad, i0, i1), rj = P::gather(rad, j0, j1);
+            const P rsum = ri + rj;
+            const P dist = sqrt(P::load(sc.dist2 + e));
+            const P ims = P::gather(im, i0, i1) + P::gather(im, j0, j1);
+            P inv_dist, inv_rsum, m_eff;
+            if ((ims > zero).lane(0) && (ims > zero).lane(1)) [[likely]] {
+                const P q = one / (dist * rsum * ims);
                 inv_dist = q * rsum * ims;
                 inv_rsum = q * dist * ims;
                 m_eff = q * dist * rsum;
-            } else {
-                inv_dist = S(1) / dist;
-                inv_rsum = S(1) / rsum;
-                m_eff = effective_mass(im[i], im[j], mass[i], mass[j]);
+            } else { // a fixed or driven particle on both sides
+                inv_dist = one / dist;
+                inv_rsum = one / rsum;
+                m_eff = P(effective_mass(im[i0], im[j0], mass[i0], mass[j0]),
+                          effective_mass(im[i1], im[j1], mass[i1], mass[j1]));
             }
-            for (int c = 0; c < D; ++c) sc.nrm[c][e] = sc.d[c][e] * inv_dist;
-            const S delta = rsum - dist;
-            sc.ai[e] = ri - S(0.5) * delta;
-            sc.aj[e] = rj - S(0.5) * delta;
-            const auto& mod = mods[std::size_t(mat[i]) * n_materials + mat[j]];
-            const contact::pair_props<S> props{ri * rj * inv_rsum, m_eff, mod.e_eff, mod.g_eff};
-            sc.coeffs[e] = law.coefficients(delta, props);
+            for (int c = 0; c < D; ++c) (P::load(sc.d[c] + e) * inv_dist).store(sc.nrm[c] + e);
+            const P delta = rsum - dist;
+            delta.store(sc.delta + e);
+            (ri - half * delta).store(sc.ai + e);
+            (rj - half * delta).store(sc.aj + e);
+            (ri * rj * inv_rsum).store(sc.r_eff + e);
+            m_eff.store(sc.m_eff + e);
         }
-        for (std::size_t e = 0; e < m; ++e) {
-            const std::size_t k = sc.slot[e], i = sc.first[e], j = sc.second[e];
-            const S ai = sc.ai[e], aj = sc.aj[e];
-            const auto cf = sc.coeffs[e];
-            S nrm[D];
-            for (int c = 0; c < D; ++c) nrm[c] = sc.nrm[c][e];
+        // stage 3: the law, one pair at a time (also on the padding entry). Its square roots
+        // keep the divider busy while the other units do stage 4, so it runs inside stage 4's
+        // loop, law_ahead entries ahead of the pairs that use it.
+        const std::size_t m2 = m + (m % 2);
+        const auto law_at = [&](std::size_t e) {
+            const auto& mod = mods[std::size_t(mat[sc.first[e]]) * n_materials + mat[sc.second[e]]];
+            const auto cf =
+                law.coefficients(sc.delta[e], contact::pair_props<S>{sc.r_eff[e], sc.m_eff[e], mod.e_eff, mod.g_eff});
+            sc.f_elastic[e] = cf.f_elastic;
+            sc.gamma_n[e] = cf.gamma_n;
+            sc.k_t[e] = cf.k_t;
+            sc.gamma_t[e] = cf.gamma_t;
+        };
+        constexpr std::size_t law_ahead = 8;
+        for (std::size_t e = 0; e < std::min(law_ahead, m2); ++e) law_at(e);
+        // stage 4: relative velocity, normal force, tangential spring
+        for (std::size_t e = 0; e < m; e += 2) {
+            if (e + law_ahead < m2) {
+                law_at(e + law_ahead);
+                law_at(e + law_ahead + 1);
+            }
+            const std::size_t i0 = sc.first[e], i1 = sc.first[e + 1];
+            const std::size_t j0 = sc.second[e], j1 = sc.second[e + 1];
+            const P ai = P::load(sc.ai + e), aj = P::load(sc.aj + e);
+            const P kt = P::load(sc.k_t + e), gt = P::load(sc.gamma_t + e);
+            P nrm[D];
+            for (int c = 0; c < D; ++c) nrm[c] = P::load(sc.nrm[c] + e);
 
             // v_rel = dv - u x n with u = a_i w_i + a_j w_j
-            S vrel[D];
+            P vrel[D];
+            for (int c = 0; c < D; ++c) vrel[c] = P::gather(v[c], j0, j1) - P::gather(v[c], i0, i1);
             if constexpr (D == 2) {
-                const S u = ai * w[0][i] + aj * w[0][j];
-                vrel[0] = (v[0][j] - v[0][i]) + u * nrm[1];
-                vrel[1] = (v[1][j] - v[1][i]) - u * nrm[0];
+                const P u = ai * P::gather(w[0], i0, i1) + aj * P::gather(w[0], j0, j1);
+                vrel[0] = vrel[0] + u * nrm[1];
+                vrel[1] = vrel[1] - u * nrm[0];
             } else {
-                S u[3];
-                for (int c = 0; c < 3; ++c) u[c] = ai * w[c][i] + aj * w[c][j];
-                vrel[0] = (v[0][j] - v[0][i]) - (u[1] * nrm[2] - u[2] * nrm[1]);
-                vrel[1] = (v[1][j] - v[1][i]) - (u[2] * nrm[0] - u[0] * nrm[2]);
-                vrel[2] = (v[2][j] - v[2][i]) - (u[0] * nrm[1] - u[1] * nrm[0]);
+                P u[3];
+                for (int c = 0; c < 3; ++c) u[c] = ai * P::gather(w[c], i0, i1) + aj * P::gather(w[c], j0, j1);
+                vrel[0] = vrel[0] - (u[1] * nrm[2] - u[2] * nrm[1]);
+                vrel[1] = vrel[1] - (u[2] * nrm[0] - u[0] * nrm[2]);
+                vrel[2] = vrel[2] - (u[0] * nrm[1] - u[1] * nrm[0]);
             }
-            S vn = S(0);
-            for (int c = 0; c < D; ++c) vn += vrel[c] * nrm[c];
-            S vt[D];
+            P vn = vrel[0] * nrm[0];
+            for (int c = 1; c < D; ++c) vn = vn + vrel[c] * nrm[c];
+            P vt[D];
             for (int c = 0; c < D; ++c) vt[c] = vrel[c] - vn * nrm[c];
-            const S fn = cf.f_elastic - cf.gamma_n * vn;
+            (P::load(sc.f_elastic + e) - P::load(sc.gamma_n + e) * vn).store(sc.fn + e);
 
             // tangential spring: rotate the stored displacement into the tangent plane
-            S s[D];
-            S old_len2 = S(0);
-            for (int c = 0; c < D; ++c) {
-                s[c] = hist[c][k];
-                old_len2 += s[c] * s[c];
-            }
-            if (old_len2 > S(0)) {
+            P s[D];
+            for (int c = 0; c < D; ++c) s[c] = P::load(sc.hist[c] + e);
+            P old_len2 = s[0] * s[0];
+            for (int c = 1; c < D; ++c) old_len2 = old_len2 + s[c] * s[c];
+            const M had = old_len2 > zero;
+            if (had.any()) {
                 if constexpr (D == 2) {
-                    const S st = s[1] * nrm[0] - s[0] * nrm[1]; // s . t
-                    if (st != S(0)) {
-                        const S len = std::copysign(std::sqrt(old_len2), st);
-                        s[0] = -len * nrm[1];
-                        s[1] = len * nrm[0];
-                    } else {
-                        s[0] = s[1] = S(0);
-                    }
+                    const P st = s[1] * nrm[0] - s[0] * nrm[1]; // s . t
+                    const P len = copysign(sqrt(old_len2), st);
+                    const M along = st != zero;
+                    s[0] = select(had, select(along, -len * nrm[1], zero), s[0]);
+                    s[1] = select(had, select(along, len * nrm[0], zero), s[1]);
                 } else {
-                    const S sn = s[0] * nrm[0] + s[1] * nrm[1] + s[2] * nrm[2];
-                    S new_len2 = S(0);
-                    for (int c = 0; c < 3; ++c) {
-                        s[c] -= sn * nrm[c];
-                        new_len2 += s[c] * s[c];
-                    }
-                    if (new_len2 > S(0)) {
-                        const S scale = std::sqrt(old_len2 / new_len2);
-                        for (int c = 0; c < 3; ++c) s[c] *= scale;
-                    }
+                    const P sn = s[0] * nrm[0] + s[1] * nrm[1] + s[2] * nrm[2];
+                    P sp[3];
+                    for (int c = 0; c < 3; ++c) sp[c] = s[c] - sn * nrm[c];
+                    const P new_len2 = sp[0] * sp[0] + sp[1] * sp[1] + sp[2] * sp[2];
+                    const P scale = sqrt(old_len2 / new_len2);
+                    const M left = new_len2 > zero;
+                    for (int c = 0; c < 3; ++c) s[c] = select(had, select(left, sp[c] * scale, sp[c]), s[c]);
                 }
             }
-            S ft[D];
-            S ft2 = S(0);
             for (int c = 0; c < D; ++c) {
-                s[c] += vt[c] * dt;
-                ft[c] = -cf.k_t * s[c] - cf.gamma_t * vt[c];
-                ft2 += ft[c] * ft[c];
+                s[c] = s[c] + vt[c] * pdt;
+                (-kt * s[c] - gt * vt[c]).store(sc.ft[c] + e);
+                s[c].store(sc.hist[c] + e);
+                vt[c].store(sc.d[c] + e); // d is not needed any more: it keeps v_t for stage 5
             }
-            const S cap = mu * (fn > S(0) ? fn : S(0));
-            if (ft2 > cap * cap) {
-                const S len = std::sqrt(ft2);
-                if (cf.k_t > S(0)) {
-                    // one division for cap / |F_t| and 1 / k_t
-                    const S qk = S(1) / (len * cf.k_t);
-                    const S scale = cap * cf.k_t * qk;
-                    const S inv_kt = len * qk;
-                    for (int c = 0; c < D; ++c) {
-                        ft[c] *= scale;
-                        s[c] = -(ft[c] + cf.gamma_t * vt[c]) * inv_kt;
-                    }
-                } else {
-                    const S scale = cap / len;
-                    for (int c = 0; c < D; ++c) {
-                        ft[c] *= scale;
-                        s[c] = S(0);
-                    }
+        }
+        // stage 5: Coulomb cap, forces
+        for (std::size_t e = 0; e < m; e += 2) {
+            const bool two = e + 1 < m;
+            const std::size_t k0 = sc.slot[e], k1 = sc.slot[e + 1];
+            const std::size_t i0 = sc.first[e], i1 = sc.first[e + 1];
+            const std::size_t j0 = sc.second[e], j1 = sc.second[e + 1];
+            const P fn = P::load(sc.fn + e);
+            P ft[D], s[D], nrm[D];
+            for (int c = 0; c < D; ++c) {
+                ft[c] = P::load(sc.ft[c] + e);
+                s[c] = P::load(sc.hist[c] + e);
+                nrm[c] = P::load(sc.nrm[c] + e);
+            }
+            P ft2 = ft[0] * ft[0];
+            for (int c = 1; c < D; ++c) ft2 = ft2 + ft[c] * ft[c];
+            const P cap = pmu * select(fn > zero, fn, zero);
+            const M slide = ft2 > cap * cap;
+            if (slide.any()) {
+                // scale F_t to the cap, reset the spring to match: one division for cap / |F_t|
+                // and 1 / k_t (k_t = 0: the spring is cleared)
+                const P kt = P::load(sc.k_t + e), gt = P::load(sc.gamma_t + e);
+                const M stiff = kt > zero;
+                const P kts = select(stiff, kt, one);
+                const P len = sqrt(ft2);
+                const P qk = one / (len * kts);
+                const P scale = cap * kts * qk;
+                const P inv_kt = len * qk;
+                for (int c = 0; c < D; ++c) {
+                    const P fts = ft[c] * scale;
+                    const P vt = P::load(sc.d[c] + e);
+                    s[c] = select(slide, select(stiff, -(fts + gt * vt) * inv_kt, zero), s[c]);
+                    ft[c] = select(slide, fts, ft[c]);
                 }
             }
-            for (int c = 0; c < D; ++c) hist[c][k] = s[c];
+            for (int c = 0; c < D; ++c) {
+                hist[c][k0] = s[c].lane(0);
+                if (two) hist[c][k1] = s[c].lane(1);
+            }
 
-            S fj[D];
-            for (int c = 0; c < D; ++c) {
-                fj[c] = fn * nrm[c] + ft[c];
-                f[c][i] -= fj[c];
-                f[c][j] += fj[c];
-            }
+            const P ai = P::load(sc.ai + e), aj = P::load(sc.aj + e);
+            P fj[D];
+            for (int c = 0; c < D; ++c) fj[c] = fn * nrm[c] + ft[c];
             // T_i = -a_i (n x F), T_j = -a_j (n x F)
+            P ti[R], tj[R];
             if constexpr (D == 2) {
-                const S nxf = nrm[0] * fj[1] - nrm[1] * fj[0];
-                t[0][i] -= ai * nxf;
-                t[0][j] -= aj * nxf;
+                const P nxf = nrm[0] * fj[1] - nrm[1] * fj[0];
+                ti[0] = ai * nxf;
+                tj[0] = aj * nxf;
             } else {
-                const S nxf[3] = {nrm[1] * fj[2] - nrm[2] * fj[1], nrm[2] * fj[0] - nrm[0] * fj[2],
+                const P nxf[3] = {nrm[1] * fj[2] - nrm[2] * fj[1], nrm[2] * fj[0] - nrm[0] * fj[2],
                                   nrm[0] * fj[1] - nrm[1] * fj[0]};
                 for (int c = 0; c < 3; ++c) {
-                    t[c][i] -= ai * nxf[c];
-                    t[c][j] -= aj * nxf[c];
+                    ti[c] = ai * nxf[c];
+                    tj[c] = aj * nxf[c];
+                }
+            }
+            for (int c = 0; c < D; ++c) {
+                f[c][i0] -= fj[c].lane(0);
+                f[c][j0] += fj[c].lane(0);
+            }
+            for (int c = 0; c < R; ++c) {
+                t[c][i0] -= ti[c].lane(0);
+                t[c][j0] -= tj[c].lane(0);
+            }
+            if (two) {
+                for (int c = 0; c < D; ++c) {
+                    f[c][i1] -= fj[c].lane(1);
+                    f[c][j1] += fj[c].lane(1);
+                }
+                for (int c = 0; c < R; ++c) {
+                    t[c][i1] -= ti[c].lane(1);
+                    t[c][j1] -= tj[c].lane(1);
                 }
             }
         }
@@ -264,9 +347,13 @@ std::size_t contact_forces(particle_store<Dim>& p, const Law& law,
             sc.slot[m] = k;
             sc.first[m] = static_cast<std::uint32_t>(i);
             sc.second[m] = static_cast<std::uint32_t>(j);
-            for (int c = 0; c < D; ++c) sc.d[c][m] = d[c];
+            for (int c = 0; c < D; ++c) {
+                sc.d[c][m] = d[c];
+                sc.hist[c][m] = hist[c][k];
+            }
             sc.dist2[m] = dist2;
-            if (++m == contact_chunk) {
+            ++m;
+            if (m == contact_chunk) {
                 flush(m);
                 touching += m;
                 m = 0;

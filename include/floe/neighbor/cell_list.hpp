@@ -105,6 +105,8 @@ public:
     }
 
     [[nodiscard]] S edge() const noexcept { return edge_; }
+    /// Cells along each axis; cell (c_0, c_1[, c_2]) has the linear index c_0 + n_0 (c_1 + n_1 c_2).
+    [[nodiscard]] const std::array<std::int64_t, D>& dims() const noexcept { return dims_; }
     [[nodiscard]] std::size_t cell_count() const noexcept { return start_.empty() ? 0 : start_.size() - 1; }
     [[nodiscard]] std::span<const std::uint32_t> cell_start() const noexcept { return start_; }
     [[nodiscard]] std::span<const std::uint32_t> cell_particles() const noexcept { return particles_; }
@@ -112,7 +114,8 @@ public:
 
 private:
     [[nodiscard]] std::int64_t coord(S x, int k) const noexcept {
-        const auto q = static_cast<std::int64_t>(std::floor((x - lo_[k]) * inv_edge_));
+        // x >= lo_[k], so truncation is floor (and needs no libm call without SSE4.1)
+        const auto q = static_cast<std::int64_t>((x - lo_[k]) * inv_edge_);
         return std::clamp<std::int64_t>(q, 0, dims_[k] - 1);
     }
 
