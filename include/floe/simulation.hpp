@@ -297,6 +297,7 @@ private:
 
     /// Finds each bond's neighbour-list slot and marks the slots whose contact is off.
     void map_bond_slots() {
+        detail::reserve_headroom(skip_, contact_between_bonded_ ? 0 : nl_.pair_count());
         skip_.assign(contact_between_bonded_ ? 0 : nl_.pair_count(), 0);
         const auto off = nl_.offsets();
         const auto nb = nl_.partners();
@@ -315,6 +316,7 @@ private:
         const auto prev = nl_.previous_slot();
         for (int c = 0; c < D; ++c) {
             xi_old_[c].swap(xi_[c]);
+            detail::reserve_headroom(xi_[c], prev.size());
             xi_[c].assign(prev.size(), scalar(0));
             for (std::size_t k = 0; k < prev.size(); ++k)
                 if (prev[k] != neighbor_list::npos) xi_[c][k] = xi_old_[c][prev[k]];

@@ -25,6 +25,17 @@
 #include <string>
 #include <vector>
 
+namespace floe::detail {
+
+/// Grows v's capacity to n plus a quarter when it holds less, so lists whose length drifts from
+/// one rebuild to the next (pairs, cells) stop reallocating after the first few rebuilds.
+template <class V>
+void reserve_headroom(V& v, std::size_t n) {
+    if (v.capacity() < n) v.reserve(n + n / 4 + 16);
+}
+
+} // namespace floe::detail
+
 namespace floe::neighbor {
 
 template <class S, int D>
@@ -64,6 +75,8 @@ public:
             total *= static_cast<std::size_t>(dims_[k]);
         }
         cell_of_.resize(n);
+        detail::reserve_headroom(start_, total + 1);
+        detail::reserve_headroom(fill_, total + 1);
         start_.assign(total + 1, 0);
         for (std::size_t i = 0; i < n; ++i) {
             std::size_t c = 0;

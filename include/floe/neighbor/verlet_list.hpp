@@ -109,6 +109,7 @@ public:
         offsets_.assign(n + 1, 0);
         for (const std::uint32_t a : pair_lo_) ++offsets_[std::size_t(a) + 1];
         for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
+        detail::reserve_headroom(partners_, pair_lo_.size());
         partners_.resize(pair_lo_.size());
         fill_.assign(offsets_.begin(), offsets_.end() - 1);
         for (std::size_t p = 0; p < pair_lo_.size(); ++p) partners_[fill_[pair_lo_[p]]++] = pair_hi_[p];
@@ -124,6 +125,7 @@ public:
             }
         }
 
+        detail::reserve_headroom(previous_, partners_.size());
         previous_.assign(partners_.size(), npos);
         for (std::size_t i = 0; i < old_n; ++i) {
             // both partner runs are sorted: merge
