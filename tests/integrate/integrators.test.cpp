@@ -42,16 +42,7 @@ double oscillator_error(std::size_t steps) {
         Dim(floe_test::thickness),
         hooke(hooke::parameters{.stiffness = k, .kt_ratio = 0.0, .restitution = 1.0, .friction = 0.0}));
     sim.add_material(floe_test::ice<double>());
-    floe::particle_spec<Dim> p;
-    p.radius = r;
-    p.motion = floe::motion::fixed;
-    p.position = Dim::vector(-(2 * r - delta0), 0);
-    sim.add_particle(p);
-    p.position = Dim::vector(2 * r - delta0, 0);
-    sim.add_particle(p);
-    p.motion = floe::motion::free;
-    p.position = Dim::vector(amplitude, 0);
-    const auto id = sim.add_particle(p);
+    const auto id = floe_test::add_pressed_particle(sim, r, delta0, amplitude);
     const double omega = std::sqrt(2 * k / floe_test::analytic_mass<Dim>(920.0, r));
     // 2 1/4 periods: there sin(omega T) = 1, so both a phase and an amplitude error show
     const double t_end = (4.5 * std::numbers::pi) / omega;

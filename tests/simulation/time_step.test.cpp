@@ -39,16 +39,7 @@ struct pressed {
 
     explicit pressed(double x0) {
         sim.add_material(floe_test::ice<double>());
-        floe::particle_spec<Dim> p;
-        p.radius = r;
-        p.motion = floe::motion::fixed;
-        p.position = Dim::vector(-(2 * r - delta0), 0);
-        sim.add_particle(p);
-        p.position = Dim::vector(2 * r - delta0, 0);
-        sim.add_particle(p);
-        p.motion = floe::motion::free;
-        p.position = Dim::vector(x0, 0);
-        free_index = sim.particles().index_of(sim.add_particle(p));
+        free_index = sim.particles().index_of(floe_test::add_pressed_particle(sim, r, delta0, x0));
         mass = floe_test::analytic_mass<Dim>(920.0, r);
     }
     [[nodiscard]] double x() const { return sim.particles().position(free_index)[0]; }

@@ -66,4 +66,23 @@ template <class Store>
     return b != 0.0 ? std::abs(a - b) / std::abs(b) : std::abs(a);
 }
 
+/// One free particle of radius r at x = x0 between two fixed ones, all pressed together by
+/// delta0 at x0 = 0, on the x axis: with Hooke contacts a harmonic oscillator of stiffness 2 k.
+/// Returns the free particle's id.
+template <class Sim>
+floe::particle_id add_pressed_particle(Sim& sim, double r, double delta0, double x0) {
+    using Dim = typename Sim::dimension;
+    floe::particle_spec<Dim> p;
+    p.radius = r;
+    p.motion = floe::motion::fixed;
+    p.position = Dim::vector::Zero();
+    p.position[0] = -(2 * r - delta0);
+    sim.add_particle(p);
+    p.position[0] = 2 * r - delta0;
+    sim.add_particle(p);
+    p.motion = floe::motion::free;
+    p.position[0] = x0;
+    return sim.add_particle(p);
+}
+
 } // namespace floe_test
