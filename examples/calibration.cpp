@@ -5,6 +5,7 @@
 // sigma_b for each test, runs the tests again and prints the strengths against the targets.
 //   calibration [--d 0.01] [--dim 2|3] [--speed 0.02] [--E 1e9] [--sigma-f 1.08e6,2.42e6] [--sigma-c 2.56e6,5.98e6]
 #include "common/calibrate.hpp"
+#include "common/guarded_main.hpp"
 
 #include <fmt/format.h>
 
@@ -34,7 +35,7 @@ void pair(std::string_view key, std::string_view s, double& a, double& b) {
 } // namespace
 
 int main(int argc, char** argv) {
-    try {
+    return cli::guarded_main([&] {
         run::params base;
         base.speed = 0.02; // quasi-static already (docs/validation.md), ten times faster
         calibrate::targets t;
@@ -60,11 +61,5 @@ int main(int argc, char** argv) {
             fmt::print("{:<12} {:<5} {:>10.3f} {:>12.3f} {:>12.3f} {:>12.3f} {:>8.2f}\n", row.test, row.level,
                        row.e_b / 1e9, row.sigma_b / 1e6, row.target / 1e6, row.simulated / 1e6, 100 * row.error());
         return 0;
-    } catch (const std::invalid_argument& e) {
-        fmt::print(stderr, "error: {}\n", e.what());
-        return 2;
-    } catch (const std::exception& e) {
-        fmt::print(stderr, "error: {}\n", e.what());
-        return 3;
-    }
+    });
 }

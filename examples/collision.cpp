@@ -4,6 +4,7 @@
 // and for Hertz with e = 1 the analytic t_c = 2.87 (m*^2 / (R* E*^2 v))^(1/5) (Johnson 1985).
 //   collision [--law hertz|hooke] [--dim 2|3] [--e 0.3] [--v 1] [--d 0.01] [--E 1e9]
 #include <floe/floe.hpp>
+#include "common/guarded_main.hpp"
 
 #include <fmt/format.h>
 
@@ -79,7 +80,7 @@ void run(const args& a, Dim dim) {
 } // namespace
 
 int main(int argc, char** argv) {
-    try {
+    return cli::guarded_main([&] {
         args a;
         for (int i = 1; i < argc; ++i) {
             const std::string_view k = argv[i];
@@ -98,11 +99,5 @@ int main(int argc, char** argv) {
         else if (a.dim == 3) run(a, floe::sphere3d<double>{});
         else throw std::invalid_argument("--dim must be 2 or 3");
         return 0;
-    } catch (const std::invalid_argument& e) { // floe::invalid_argument derives from it
-        fmt::print(stderr, "error: {}\n", e.what());
-        return 2;
-    } catch (const std::exception& e) {
-        fmt::print(stderr, "error: {}\n", e.what());
-        return 3;
-    }
+    });
 }

@@ -5,6 +5,7 @@
 //   paper_validation [--out docs] [--speed 0.02] [--quick] [--threads 2]
 // --quick leaves out d = 2.5 mm and the 3D runs (minutes instead of the better part of an hour).
 #include "common/calibrate.hpp"
+#include "common/guarded_main.hpp"
 
 #include <floe/io/json.hpp>
 
@@ -80,7 +81,7 @@ std::string pct(double floe, double paper) { return fmt::format("{:+.1f} %", 100
 } // namespace
 
 int main(int argc, char** argv) {
-    try {
+    return cli::guarded_main([&] {
         std::string out_dir = "docs";
         double speed = 0.02;
         bool quick = false;
@@ -318,11 +319,5 @@ plot 'fig9_compression.dat' u 1:3 w lp pt 5 t 'floe', 4.04 w l dt 2 t 'paper (4.
         if (notes) md << notes.rdbuf();
         fmt::print(stderr, "wrote {}\n", (std::filesystem::path(out_dir) / "validation.md").string());
         return 0;
-    } catch (const std::invalid_argument& e) {
-        fmt::print(stderr, "error: {}\n", e.what());
-        return 2;
-    } catch (const std::exception& e) {
-        fmt::print(stderr, "error: {}\n", e.what());
-        return 3;
-    }
+    });
 }

@@ -4,6 +4,7 @@
 // Bad input ends with a one-line error and exit code 2; a run that blows up, with exit code 3.
 #pragma once
 
+#include "guarded_main.hpp"
 #include "specimen_run.hpp"
 
 #include <floe/floe.hpp>
@@ -29,8 +30,8 @@
 
 namespace cli {
 
-struct usage_error : std::runtime_error {
-    using std::runtime_error::runtime_error;
+struct usage_error : std::invalid_argument {
+    using std::invalid_argument::invalid_argument;
 };
 
 /// Every option with its default; flags have "0"/"1".
@@ -259,7 +260,7 @@ inline int run_and_report(const options& o) {
 
 /// main() of both examples.
 inline int main(int argc, char** argv, floe::scene::test_kind kind) {
-    try {
+    return guarded_main([&] {
         options o(kind);
         o.parse(argc, argv);
         if (o.flag("help")) {
@@ -267,19 +268,7 @@ inline int main(int argc, char** argv, floe::scene::test_kind kind) {
             return 0;
         }
         return run_and_report(o);
-    } catch (const usage_error& e) {
-        fmt::print(stderr, "error: {}\n", e.what());
-        return 2;
-    } catch (const floe::invalid_argument& e) {
-        fmt::print(stderr, "error: {}\n", e.what());
-        return 2;
-    } catch (const floe::unstable_time_step& e) {
-        fmt::print(stderr, "error: {} (--force-dt to run anyway)\n", e.what());
-        return 2;
-    } catch (const std::exception& e) {
-        fmt::print(stderr, "error: the run failed: {}\n", e.what());
-        return 3;
-    }
+    });
 }
 
 } // namespace cli
