@@ -12,6 +12,8 @@ option(FLOE_BUILD_TESTS "Build the floe test suite" ${PROJECT_IS_TOP_LEVEL})
 option(FLOE_BUILD_EXAMPLES "Build the floe examples" ${PROJECT_IS_TOP_LEVEL})
 option(FLOE_BUILD_BENCH "Build the floe benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(FLOE_INSTALL "Generate the floe install and package rules" ${PROJECT_IS_TOP_LEVEL})
+option(FLOE_OPENMP "Link floe::floe against OpenMP, so simulations can run on several threads" OFF)
+option(FLOE_DEV_OPENMP "Use OpenMP (when found) in floe's own tests, examples and benchmarks" ON)
 option(FLOE_WARNINGS_AS_ERRORS "Treat warnings as errors in floe's own tests, examples and benchmarks" OFF)
 
 # Needed for CMAKE_INSTALL_INCLUDEDIR in the install interface below.
@@ -30,6 +32,12 @@ target_include_directories(floe_floe INTERFACE
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
 target_compile_features(floe_floe INTERFACE cxx_std_20)
 target_link_libraries(floe_floe INTERFACE Eigen3::Eigen fmt::fmt)
+# Threads are opt-in for consumers: the headers use OpenMP only where the
+# including translation unit is compiled with it (_OPENMP).
+if(FLOE_OPENMP)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+  target_link_libraries(floe_floe INTERFACE OpenMP::OpenMP_CXX)
+endif()
 
 # --- Warnings for floe's own translation units -----------------------------
 # Kept off floe::floe so consumers never inherit our warning flags; this target
@@ -45,6 +53,21 @@ if(FLOE_BUILD_TESTS OR FLOE_BUILD_EXAMPLES OR FLOE_BUILD_BENCH)
     target_compile_options(floe_warnings INTERFACE -Wall -Wextra -Wpedantic)
     if(FLOE_WARNINGS_AS_ERRORS)
       target_compile_options(floe_warnings INTERFACE -Werror)
+    endif()
+  endif()
+endif()
+
+# OpenMP for floe's own executables (examples, tests, benchmarks): on by
+# default, so the examples run on every core; FLOE_DEV_OPENMP=OFF builds them
+# single-threaded.
+if(FLOE_BUILD_TESTS OR FLOE_BUILD_EXAMPLES OR FLOE_BUILD_BENCH)
+  add_library(floe_dev_openmp INTERFACE)
+  if(FLOE_DEV_OPENMP)
+    find_package(OpenMP COMPONENTS CXX)
+    if(OpenMP_CXX_FOUND)
+      target_link_libraries(floe_dev_openmp INTERFACE OpenMP::OpenMP_CXX)
+    else()
+      message(STATUS "floe: OpenMP not found; examples, tests and benchmarks run on one thread")
     endif()
   endif()
 endif()

@@ -22,7 +22,7 @@ if(floe_test_sources)
 
   add_executable(floe_tests ${floe_test_sources})
   target_link_libraries(floe_tests PRIVATE
-    floe_doctest_main floe::floe doctest::doctest floe_warnings)
+    floe_doctest_main floe::floe doctest::doctest floe_warnings floe_dev_openmp)
 
   # Discovery runs floe_tests --list-test-cases after each build. ADD_LABELS
   # (supported by doctest.cmake since 2.4.7, present in Debian's 2.4.9) then

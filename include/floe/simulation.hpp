@@ -32,6 +32,10 @@
 #include <string>
 #include <vector>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace floe {
 
 /// Whether `set_time_step` refuses a step above the estimated stable limit.
@@ -220,6 +224,35 @@ public:
         return dt_;
     }
     [[nodiscard]] double time_step() const noexcept { return dt_; }
+
+    // --- threads -------------------------------------------------------------------------
+    /// Threads for the step (default 1). 0 takes every thread OpenMP offers. Results do not
+    /// depend on the count: with more than one thread every force is summed per particle in
+    /// the order one thread uses, so any count gives the same bits. Throws
+    /// `floe::invalid_argument` above 1 when the including code is not compiled with OpenMP.
+    void set_threads(unsigned n) {
+        const unsigned avail = available_threads();
+        if (n == 0) n = avail;
+        if (n > 1 && !openmp_enabled)
+            throw invalid_argument("threads = " + std::to_string(n) +
+                                   " needs OpenMP: compile with it (CMake: FLOE_OPENMP=ON) or use 1");
+        threads_ = n;
+    }
+    [[nodiscard]] unsigned threads() const noexcept { return threads_; }
+    /// Whether this translation unit was compiled with OpenMP.
+#ifdef _OPENMP
+    static constexpr bool openmp_enabled = true;
+#else
+    static constexpr bool openmp_enabled = false;
+#endif
+    /// Threads OpenMP would use (1 without OpenMP).
+    [[nodiscard]] static unsigned available_threads() noexcept {
+#ifdef _OPENMP
+        return static_cast<unsigned>(std::max(1, omp_get_max_threads()));
+#else
+        return 1;
+#endif
+    }
 
     // --- running -------------------------------------------------------------------------
     /// Advances `n` steps.
@@ -462,6 +495,7 @@ private:
     std::uint64_t steps_ = 0;
     std::uint64_t step_base_ = 0;
     std::size_t touching_ = 0;
+    unsigned threads_ = 1;
 };
 
 } // namespace floe
