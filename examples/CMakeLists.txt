@@ -35,7 +35,9 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
     "bad_dim|--dim,4"
     "not_a_number|--sigma-b,1MPa"
     "stray_argument|beam"
-    "bad_packing|--packing,bcc")
+    "bad_packing|--packing,bcc"
+    "fractional_threads|--threads,1.5"
+    "negative_threads|--threads,-1")
   foreach(example three_point_bending uniaxial_compression)
     foreach(case IN LISTS floe_bad_inputs)
       string(FIND "${case}" "|" bar)

@@ -74,6 +74,7 @@ public:
             {"sample", {"1e-4", "curve sample interval, s of simulated time"}},
             {"stop-drop", {"0.5", "stop when the load falls below this fraction of P_max"}},
             {"max-time", {"5", "simulated time limit, s"}},
+            {"threads", {"0", "threads for the step (0: every core; results do not depend on it)"}},
             {"csv", {"", "write the load curve to this CSV file"}},
             {"json", {"0", "print one JSON object with the results on stdout", true}},
             {"quiet", {"0", "no progress bar", true}},
@@ -168,6 +169,9 @@ inline run::params to_params(const options& o) {
     p.thickness = o.num("thickness");
     p.span = o.num("span");
     p.tool_radius = o.num("tool-radius");
+    const double threads = o.num("threads", false, true);
+    if (threads != std::floor(threads) || threads > 1024) throw usage_error("--threads must be a whole number from 0 to 1024");
+    p.threads = unsigned(threads);
     p.test.sample_interval = o.num("sample");
     p.test.stop_fraction = o.num("stop-drop");
     p.test.max_time = o.num("max-time");
@@ -204,6 +208,7 @@ inline std::string to_json(const run::report& r) {
         .add("dt_critical", r.dt_critical)
         .add("simulated_seconds", r.simulated)
         .add("wall_seconds", r.wall)
+        .add("threads", r.threads)
         .add("failed", r.outcome.failed)
         .add("P_max", res.p_max)
         .add("U_at_P_max", res.u_at_p_max)
@@ -245,8 +250,8 @@ inline int run_and_report(const options& o) {
     fmt::print("{} ({}D), d = {} m: {} particles, {} bonds, h = {:.4f} m, h/d = {:.2f}\n",
                bend ? "three-point bending" : "uniaxial compression", p.dim, p.d, r.specimen.specimen_particles,
                r.bonds, r.specimen.h, r.specimen.h_over_d);
-    fmt::print("dt = {:.3g} s ({}; stable limit {:.3g} s), {} steps, {:.3f} s simulated, {:.1f} s wall\n", r.dt,
-               r.dt_rule, r.dt_critical, r.steps, r.simulated, r.wall);
+    fmt::print("dt = {:.3g} s ({}; stable limit {:.3g} s), {} steps, {:.3f} s simulated, {:.1f} s wall on {} thread{}\n",
+               r.dt, r.dt_rule, r.dt_critical, r.steps, r.simulated, r.wall, r.threads, r.threads == 1 ? "" : "s");
     fmt::print("P_max = {:.1f} N   {} = {:.4g} MPa ({} / sigma_b = {:.3f})\n", res.p_max, bend ? "sigma_f" : "sigma_c",
                res.strength / 1e6, bend ? "sigma_f" : "sigma_c", res.strength / p.sigma_b);
     fmt::print("E_s = {:.4g} GPa (E_s / E_b = {:.3f}; from the {}, points A, B at {:.0f}%, {:.0f}% of P_max; "

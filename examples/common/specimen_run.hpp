@@ -35,6 +35,7 @@ struct params {
     double length = 0.0, height = 0.0, thickness = 0.0; ///< 0: the paper's for the test kind
     double span = 0.5, tool_radius = 0.01;
     floe::measure::test_options test;
+    unsigned threads = 1; ///< for the step; 0: every thread OpenMP offers
 
     /// The paper's specimen dimensions for the test kind where not set.
     void fill_geometry() {
@@ -57,6 +58,7 @@ struct report {
     floe::measure::test_outcome outcome;
     floe::measure::test_result other; ///< E_s from the other deformation measure
     std::size_t broken = 0;
+    unsigned threads = 1;
 
     [[nodiscard]] double e_s_gauge() const {
         return in.test.modulus_from == floe::measure::deformation::gauge ? outcome.result.modulus : other.modulus;
@@ -114,6 +116,8 @@ report run_with(params in, Dim dim, Progress&& progress) {
         r.dt_rule = "given";
     }
     sim.set_time_step(r.dt, in.force_dt ? floe::time_step_check::force : floe::time_step_check::enforce);
+    sim.set_threads(in.threads);
+    r.threads = sim.threads();
 
     const auto start = std::chrono::steady_clock::now();
     r.outcome = floe::measure::run_specimen_test(sim, r.specimen, in.test,

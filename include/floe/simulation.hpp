@@ -17,6 +17,7 @@
 #include <floe/core/model.hpp>
 #include <floe/detail/bond_loop.hpp>
 #include <floe/detail/contact_loop.hpp>
+#include <floe/detail/force_sink.hpp>
 #include <floe/detail/stability.hpp>
 #include <floe/neighbor/verlet_list.hpp>
 #include <floe/store/bond_store.hpp>
@@ -30,6 +31,7 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #ifdef _OPENMP
@@ -225,6 +227,93 @@ public:
     }
     [[nodiscard]] double time_step() const noexcept { return dt_; }
 
+    // --- memory order --------------------------------------------------------------------
+    /// Reorders the particles along a Morton (Z-order) curve over cells of one largest
+    /// diameter, so that neighbours in space are neighbours in memory, and sorts the bonds by
+    /// their first particle: the loops then gather from a few cache lines instead of all over
+    /// the store. Stable ids, bond states, break records and the contacts' tangential springs
+    /// are kept; indices into the store and bond indices change. Scene builders that add
+    /// particles row by row already give a good order; a scene added in random order gains
+    /// most (bench: `sorted_scene`).
+    void sort_particles() {
+        const std::size_t n = store_.size();
+        if (n < 2) return;
+        // the springs of touching pairs, by stable ids
+        struct spring {
+            particle_id a, b;
+            std::array<scalar, D> xi;
+        };
+        std::vector<spring> springs;
+        const auto ids = store_.ids();
+        if constexpr (has_contacts) {
+            const auto off = nl_.offsets();
+            const auto nb = nl_.partners();
+            for (std::size_t i = 0; i + 1 < off.size() && i < n; ++i)
+                for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+                    std::array<scalar, D> v;
+                    bool any = false;
+                    for (int c = 0; c < D; ++c) any |= (v[std::size_t(c)] = xi_[c][k]) != scalar(0);
+                    if (any) springs.push_back({ids[i], ids[nb[k]], v});
+                }
+        }
+        // Morton keys of the cells
+        vector lo, hi;
+        for (int c = 0; c < D; ++c) {
+            const auto x = store_.x(c);
+            lo[c] = *std::min_element(x.begin(), x.end());
+            hi[c] = *std::max_element(x.begin(), x.end());
+        }
+        const double cell = 2.0 * double(store_.max_radius());
+        constexpr int bits = D == 2 ? 31 : 21;
+        std::vector<std::uint64_t> key(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            std::uint64_t k = 0;
+            for (int c = 0; c < D; ++c) {
+                const double q = std::floor((double(store_.x(c)[i]) - double(lo[c])) / cell);
+                const auto u = static_cast<std::uint64_t>(std::clamp(q, 0.0, double((1ull << bits) - 1)));
+                for (int bit = 0; bit < bits; ++bit) k |= ((u >> bit) & 1ull) << (bit * D + c);
+            }
+            key[i] = k;
+        }
+        std::vector<std::uint32_t> order(n), new_index(n);
+        for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
+        std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+        for (std::size_t m = 0; m < n; ++m) new_index[order[m]] = static_cast<std::uint32_t>(m);
+        store_.permute(order);
+        if constexpr (has_bonds) bonds_.renumber(new_index);
+        bond_incidence_ = {};
+        contact_incidence_ = {};
+        nl_.invalidate();
+        if constexpr (has_contacts) {
+            prepare_neighbors(); // rebuilds the list (its carried springs are replaced below)
+            std::sort(springs.begin(), springs.end(),
+                      [](const spring& x, const spring& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+            const auto off = nl_.offsets();
+            const auto nb = nl_.partners();
+            const auto new_ids = store_.ids();
+            for (std::size_t i = 0; i + 1 < off.size() && i < n; ++i)
+                for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+                    // the spring is j's displacement relative to i: it changes sign with the order
+                    particle_id a = new_ids[i], b = new_ids[nb[k]];
+                    scalar sign = scalar(1);
+                    auto it = std::lower_bound(springs.begin(), springs.end(), spring{a, b, {}},
+                                               [](const spring& x, const spring& y) {
+                                                   return x.a != y.a ? x.a < y.a : x.b < y.b;
+                                               });
+                    if (it == springs.end() || it->a != a || it->b != b) {
+                        std::swap(a, b);
+                        sign = scalar(-1);
+                        it = std::lower_bound(springs.begin(), springs.end(), spring{a, b, {}},
+                                              [](const spring& x, const spring& y) {
+                                                  return x.a != y.a ? x.a < y.a : x.b < y.b;
+                                              });
+                    }
+                    const bool found = it != springs.end() && it->a == a && it->b == b;
+                    for (int c = 0; c < D; ++c) xi_[c][k] = found ? sign * it->xi[std::size_t(c)] : scalar(0);
+                }
+        }
+    }
+
     // --- threads -------------------------------------------------------------------------
     /// Threads for the step (default 1). 0 takes every thread OpenMP offers. Results do not
     /// depend on the count: with more than one thread every force is summed per particle in
@@ -260,6 +349,12 @@ public:
         if (!(dt_ > 0.0)) throw invalid_argument("time step is not set (call set_time_step first)");
         if (store_.empty()) throw invalid_argument("the scene is empty: add particles before stepping");
         const auto h = static_cast<scalar>(dt_);
+#ifdef _OPENMP
+        if (threads_ > 1) {
+            step_threaded(n, h);
+            return;
+        }
+#endif
         if (!forces_valid_) compute_forces(scalar(0));
         for (std::size_t s = 0; s < n; ++s) {
             integrator::before_force(store_, h);
@@ -381,6 +476,131 @@ private:
         forces_valid_ = true;
     }
 
+#ifdef _OPENMP
+    // --- threads ---------------------------------------------------------------------------
+    // Each thread runs the contact loop over its share of the list's rows and the bond loop
+    // over its share of the bond chunks, keeping the forces per slot and per bond
+    // (force_sink.hpp); breaks are recorded after the loops in bond order; each thread then
+    // sums its share of the particles. The integrator's halves run on shares of the particles.
+
+    static constexpr bool range_integrator = RangeIntegrator<integrator, dimension>;
+
+    /// [lo, hi) of n items for thread t of nt.
+    [[nodiscard]] static std::pair<std::size_t, std::size_t> share(std::size_t n, int t, int nt) noexcept {
+        return {n * std::size_t(t) / std::size_t(nt), n * std::size_t(t + 1) / std::size_t(nt)};
+    }
+
+    template <class Fn>
+    void integrate_threaded(Fn&& half) {
+#pragma omp parallel num_threads(threads_)
+        {
+            const auto [lo, hi] = share(store_.size(), omp_get_thread_num(), omp_get_num_threads());
+            half(lo, hi);
+        }
+    }
+
+    void step_threaded(std::size_t n, scalar h) {
+        if (!forces_valid_) compute_forces_threaded(scalar(0));
+        for (std::size_t s = 0; s < n; ++s) {
+            if constexpr (range_integrator)
+                integrate_threaded([&](std::size_t lo, std::size_t hi) { integrator::before_force(store_, h, lo, hi); });
+            else
+                integrator::before_force(store_, h);
+            compute_forces_threaded(h);
+            if constexpr (range_integrator)
+                integrate_threaded([&](std::size_t lo, std::size_t hi) { integrator::after_force(store_, h, lo, hi); });
+            else
+                integrator::after_force(store_, h);
+            ++steps_;
+            time_ = clock_at(steps_);
+        }
+    }
+
+    struct pending_break {
+        std::size_t bond;
+        bond::break_mode mode;
+        scalar sigma, tau;
+    };
+
+    void compute_forces_threaded(scalar h) {
+        const std::size_t np = store_.size();
+        if constexpr (has_contacts) {
+            const auto builds = nl_.builds();
+            prepare_neighbors();
+            if (nl_.builds() != builds || contact_incidence_.offsets.size() != np + 1) {
+                const auto off = nl_.offsets();
+                const auto nb = nl_.partners();
+                row_of_.resize(nl_.pair_count());
+                for (std::size_t i = 0; i + 1 < off.size(); ++i)
+                    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) row_of_[k] = static_cast<std::uint32_t>(i);
+                contact_incidence_.build(
+                    np, nl_.pair_count(), [&](std::size_t k) { return row_of_[k]; }, [&](std::size_t k) { return nb[k]; });
+                contact_slots_.resize(nl_.pair_count());
+            }
+        }
+        if constexpr (has_bonds) {
+            if (bond_incidence_.offsets.size() != np + 1 || bond_slots_.on.size() != bonds_.size()) {
+                const auto bi = bonds_.first();
+                const auto bj = bonds_.second();
+                bond_incidence_.build(
+                    np, bonds_.size(), [&](std::size_t b) { return bi[b]; }, [&](std::size_t b) { return bj[b]; });
+                bond_slots_.resize(bonds_.size());
+            }
+        }
+        pending_.resize(threads_);
+        touching_parts_.assign(threads_, 0);
+        detail::slot_sink<dimension> sink(contact_slots_, bond_slots_);
+#pragma omp parallel num_threads(threads_)
+        {
+            const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+            if constexpr (has_contacts) {
+                // rows split so that each thread gets about the same number of listed pairs
+                const auto off = nl_.offsets();
+                const std::size_t pairs = nl_.pair_count();
+                const auto row_at = [&](std::size_t k) {
+                    return std::size_t(std::lower_bound(off.begin(), off.end() - 1, std::uint32_t(k)) - off.begin());
+                };
+                const std::size_t lo = row_at(pairs * std::size_t(t) / std::size_t(nt));
+                const std::size_t hi = t + 1 == nt ? np : row_at(pairs * std::size_t(t + 1) / std::size_t(nt));
+                auto local = sink;
+                touching_parts_[std::size_t(t)] =
+                    detail::contact_forces_rows(store_, contact_, nl_, xi_, std::span<const pair_moduli<scalar>>(moduli_),
+                                                store_.materials().size(), h, std::span<const std::uint8_t>(skip_), lo,
+                                                hi, local);
+            }
+            if constexpr (has_bonds) {
+                constexpr std::size_t chunk = detail::bond_loop_detail::bond_chunk;
+                const std::size_t chunks = (bonds_.size() + chunk - 1) / chunk;
+                const auto [c_lo, c_hi] = share(chunks, t, nt);
+                auto& mine = pending_[std::size_t(t)];
+                mine.clear();
+                auto defer = [&](std::size_t b, bond::break_mode mode, scalar sigma, scalar tau) {
+                    mine.push_back({b, mode, sigma, tau});
+                };
+                auto local = sink;
+                detail::bond_forces_range(store_, bonds_, bond_, h, c_lo * chunk, c_hi * chunk, local, defer);
+            }
+        }
+        touching_ = 0;
+        for (std::size_t c : touching_parts_) touching_ += c;
+        if constexpr (has_bonds)
+            for (const auto& part : pending_)
+                for (const auto& pb : part) {
+                    record_break(pb.bond, pb.mode, pb.sigma, pb.tau);
+                    bonds_.break_bond(pb.bond);
+                }
+#pragma omp parallel num_threads(threads_)
+        {
+            const auto [lo, hi] = share(np, omp_get_thread_num(), omp_get_num_threads());
+            detail::gather_forces(store_, lo, hi, has_contacts ? &contact_incidence_ : nullptr,
+                                  has_contacts ? &contact_slots_ : nullptr, has_bonds ? &bond_incidence_ : nullptr,
+                                  has_bonds ? &bond_slots_ : nullptr, has_bonds ? bonds_.alive().data() : nullptr,
+                                  has_gravity_ ? gravity_.data() : nullptr);
+        }
+        forces_valid_ = true;
+    }
+#endif
+
     [[nodiscard]] contact::pair_props<scalar> props(std::size_t i, std::size_t j) const noexcept {
         const auto rad = store_.radius();
         const auto mat = store_.material_index();
@@ -496,6 +716,14 @@ private:
     std::uint64_t step_base_ = 0;
     std::size_t touching_ = 0;
     unsigned threads_ = 1;
+    // per-slot and per-bond forces and the per-particle order for the threaded step
+    detail::incidence contact_incidence_, bond_incidence_;
+    detail::item_forces<scalar, D, dimension::rot_dim> contact_slots_, bond_slots_;
+    std::vector<std::uint32_t> row_of_;
+    std::vector<std::size_t> touching_parts_;
+#ifdef _OPENMP
+    std::vector<std::vector<pending_break>> pending_;
+#endif
 };
 
 } // namespace floe

@@ -9,6 +9,7 @@
 #include <floe/store/particle_store.hpp>
 
 #include <concepts>
+#include <cstddef>
 
 namespace floe {
 
@@ -22,6 +23,16 @@ concept Integrator =
         { I::before_force(p, dt) } -> std::same_as<void>;
         // everything after the forces at the new positions are known
         { I::after_force(p, dt) } -> std::same_as<void>;
+    };
+
+/// An integrator whose two halves also run on a range [lo, hi) of particles, each particle on
+/// its own (no coupling between particles): the simulation then splits them over threads.
+/// Integrators without the range forms run on one thread.
+template <class I, class Dim>
+concept RangeIntegrator =
+    Integrator<I, Dim> && requires(particle_store<Dim>& p, typename Dim::scalar dt, std::size_t lo, std::size_t hi) {
+        { I::before_force(p, dt, lo, hi) } -> std::same_as<void>;
+        { I::after_force(p, dt, lo, hi) } -> std::same_as<void>;
     };
 
 } // namespace floe

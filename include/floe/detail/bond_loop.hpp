@@ -27,6 +27,7 @@
 #pragma once
 
 #include <floe/bond/parallel_bond.hpp>
+#include <floe/detail/force_sink.hpp>
 #include <floe/detail/pack.hpp>
 #include <floe/store/bond_store.hpp>
 #include <floe/store/particle_store.hpp>
@@ -119,20 +120,20 @@ template <class Law, bool Twist, class V>
     }
 }
 
-/// Called for a bond whose stress exceeds a strength: reports it and breaks it.
+/// Called for a bond whose stress exceeds a strength: reports it (`on_break` breaks it, at once
+/// or after the loop; its force is not applied either way).
 template <class S, int D, class Stress, class OnBreak>
 inline void report_break(bond_store<S, D>& bs, std::size_t b, const Stress& st, OnBreak& on_break) {
     const S rs = st.sigma / bs.sigma_max()[b];
     const S rt = st.tau / bs.tau_max()[b];
     on_break(b, rs >= rt ? bond::break_mode::tension : bond::break_mode::shear, st.sigma, st.tau);
-    bs.break_bond(b);
 }
 
 /// The 2D loop, two bonds per iteration in the lanes of a `pack2` (lane l is bond b + l). Forces
 /// are added lane 0 first, so the sums come out as a one-bond loop would give them.
-template <class Dim, class Law, class OnBreak>
+template <class Dim, class Law, class Sink, class OnBreak>
 void bond_forces_2d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 2>& bs, typename Dim::scalar dt,
-                    OnBreak& on_break) {
+                    std::size_t lo, std::size_t hi, Sink& sink, OnBreak& on_break) {
     using S = typename Dim::scalar;
     using P = pack2<S>;
     using M = typename P::mask;
@@ -157,17 +158,14 @@ void bond_forces_2d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 2>&
     const S* const v0 = p.v(0).data();
     const S* const v1 = p.v(1).data();
     const S* const w = p.omega(0).data();
-    S* const f0 = p.f(0).data();
-    S* const f1 = p.f(1).data();
-    S* const tz = p.torque(0).data();
     const P pdt(dt);
 
     // two passes over chunks of bonds: the geometry (a square root and a division per bond, a
     // long dependency chain) in a short loop body, so many bonds are in flight at once, then the
     // update and the forces
     alignas(16) S nx_[bond_chunk], ny_[bond_chunk], s_[bond_chunk];
-    for (std::size_t c0 = 0; c0 < nbonds; c0 += bond_chunk) {
-        const std::size_t m = std::min(bond_chunk, nbonds - c0);
+    for (std::size_t c0 = lo; c0 < std::min(hi, nbonds); c0 += bond_chunk) {
+        const std::size_t m = std::min({bond_chunk, nbonds - c0, hi - c0});
         for (std::size_t e = 0; e < m; e += 2) { // bonds c0 + e and c0 + e + 1 (the last one twice)
             const std::size_t b = c0 + e, b1 = e + 1 < m ? b + 1 : b;
             const std::size_t i0 = bi[b], j0 = bj[b], i1 = bi[b1], j1 = bj[b1];
@@ -238,29 +236,19 @@ void bond_forces_2d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 2>&
             const P fy = -fnb * ny + ftb * nx;
             const P tj = mzb - aj * ftb;
             const P ti = -ai * ftb - mzb;
-            if (apply[0]) {
-                f0[j0] += fx.lane(0);
-                f1[j0] += fy.lane(0);
-                f0[i0] -= fx.lane(0);
-                f1[i0] -= fy.lane(0);
-                tz[j0] += tj.lane(0);
-                tz[i0] += ti.lane(0);
-            }
-            if (apply[1]) {
-                f0[j1] += fx.lane(1);
-                f1[j1] += fy.lane(1);
-                f0[i1] -= fx.lane(1);
-                f1[i1] -= fy.lane(1);
-                tz[j1] += tj.lane(1);
-                tz[i1] += ti.lane(1);
+            const std::size_t pi[2] = {i0, i1}, pj[2] = {j0, j1};
+            for (int l = 0; l < 2; ++l) {
+                if (!apply[l]) continue;
+                const S fl[2] = {fx.lane(l), fy.lane(l)}, tjl[1] = {tj.lane(l)}, til[1] = {ti.lane(l)};
+                sink.bond(b + std::size_t(l), pi[l], pj[l], fl, tjl, til);
             }
         }
     }
 }
 
-template <class Dim, class Law, class OnBreak>
+template <class Dim, class Law, class Sink, class OnBreak>
 void bond_forces_3d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 3>& bs, typename Dim::scalar dt,
-                    OnBreak& on_break) {
+                    std::size_t lo, std::size_t hi, Sink& sink, OnBreak& on_break) {
     using S = typename Dim::scalar;
     const std::size_t nbonds = bs.size();
     const std::uint32_t* const bi = bs.first().data();
@@ -284,14 +272,10 @@ void bond_forces_3d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 3>&
     const S* x[3];
     const S* v[3];
     const S* w[3];
-    S* f[3];
-    S* t[3];
     for (int c = 0; c < 3; ++c) {
         x[c] = p.x(c).data();
         v[c] = p.v(c).data();
         w[c] = p.omega(c).data();
-        f[c] = p.f(c).data();
-        t[c] = p.torque(c).data();
     }
     using P = pack2<S>;
     using M = typename P::mask;
@@ -306,8 +290,8 @@ void bond_forces_3d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 3>&
     // 2D loop): geometry; history update; stress check and forces (reading back the history just
     // stored, from L1). Short bodies keep many bonds in flight.
     alignas(16) S n_[3][bond_chunk], s_[bond_chunk];
-    for (std::size_t c0 = 0; c0 < nbonds; c0 += bond_chunk) {
-        const std::size_t m = std::min(bond_chunk, nbonds - c0);
+    for (std::size_t c0 = lo; c0 < std::min(hi, nbonds); c0 += bond_chunk) {
+        const std::size_t m = std::min({bond_chunk, nbonds - c0, hi - c0});
         for (std::size_t e = 0; e < m; e += 2) { // bonds c0 + e and c0 + e + 1 (the last one twice)
             const std::size_t b = c0 + e, b1 = e + 1 < m ? b + 1 : b;
             const std::size_t i0 = bi[b], j0 = bj[b], i1 = bi[b1], j1 = bj[b1];
@@ -452,12 +436,13 @@ void bond_forces_3d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 3>&
             const std::size_t pi[2] = {i0, i1}, pj[2] = {j0, j1};
             for (int l = 0; l < 2; ++l) {
                 if (!apply[l]) continue;
+                S fl[3], tjl[3], til[3];
                 for (int c = 0; c < 3; ++c) {
-                    f[c][pj[l]] += fj[c].lane(l);
-                    f[c][pi[l]] -= fj[c].lane(l);
-                    t[c][pj[l]] += tj[c].lane(l);
-                    t[c][pi[l]] += ti[c].lane(l);
+                    fl[c] = fj[c].lane(l);
+                    tjl[c] = tj[c].lane(l);
+                    til[c] = ti[c].lane(l);
                 }
+                sink.bond(b + std::size_t(l), pi[l], pj[l], fl, tjl, til);
             }
         }
     }
@@ -465,15 +450,31 @@ void bond_forces_3d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 3>&
 
 } // namespace bond_loop_detail
 
+/// Updates the intact bonds of [lo, hi) (lo a multiple of `bond_chunk`, so the lanes pair the
+/// bonds as the whole loop does) and hands their forces and torques to `sink`; calls
+/// `on_break(b, mode, sigma, tau)` for each bond that breaks, which must break it (now or
+/// before the bond is used again); its force is not handed on.
+template <class Dim, class Law, class Sink, class OnBreak>
+void bond_forces_range(particle_store<Dim>& p, bond_store<typename Dim::scalar, Dim::dim>& bs, const Law& law,
+                       typename Dim::scalar dt, std::size_t lo, std::size_t hi, Sink& sink, OnBreak& on_break) {
+    (void)law;
+    if constexpr (Dim::dim == 2) bond_loop_detail::bond_forces_2d<Dim, Law>(p, bs, dt, lo, hi, sink, on_break);
+    else bond_loop_detail::bond_forces_3d<Dim, Law>(p, bs, dt, lo, hi, sink, on_break);
+}
+
 /// Updates and applies every intact bond; calls `on_break(b, mode, sigma, tau)` for each bond
 /// that breaks in this step (its force is then not applied). `on_break` may read the stores but
 /// must not add particles or bonds.
 template <class Dim, class Law, class OnBreak>
 void bond_forces(particle_store<Dim>& p, bond_store<typename Dim::scalar, Dim::dim>& bs, const Law& law,
                  typename Dim::scalar dt, OnBreak&& on_break) {
-    (void)law;
-    if constexpr (Dim::dim == 2) bond_loop_detail::bond_forces_2d<Dim, Law>(p, bs, dt, on_break);
-    else bond_loop_detail::bond_forces_3d<Dim, Law>(p, bs, dt, on_break);
+    scatter_sink<Dim> sink(p);
+    auto report_and_break = [&](std::size_t b, bond::break_mode mode, typename Dim::scalar sigma,
+                                typename Dim::scalar tau) {
+        on_break(b, mode, sigma, tau);
+        bs.break_bond(b);
+    };
+    bond_forces_range(p, bs, law, dt, 0, bs.size(), sink, report_and_break);
 }
 
 } // namespace floe::detail

@@ -26,6 +26,7 @@
 
 #include <floe/contact/pair.hpp>
 #include <floe/core/material.hpp>
+#include <floe/detail/force_sink.hpp>
 #include <floe/detail/pack.hpp>
 #include <floe/neighbor/verlet_list.hpp>
 #include <floe/store/particle_store.hpp>
@@ -85,13 +86,17 @@ struct contact_scratch {
 /// tangential spring; 5. Coulomb cap and forces, two pairs at a time, lane 0 first. Short loop
 /// bodies keep many pairs in flight where one long body would wait on each pair's chain of
 /// square roots and divisions, and the lanes halve the cost of those.
-template <class Dim, class Law>
-std::size_t contact_forces(particle_store<Dim>& p, const Law& law,
-                           const neighbor::verlet_list<typename Dim::scalar, Dim::dim>& nl,
-                           std::array<std::vector<typename Dim::scalar>, Dim::dim>& xi,
-                           std::span<const pair_moduli<typename Dim::scalar>> moduli,
-                           std::size_t n_materials, typename Dim::scalar dt,
-                           std::span<const std::uint8_t> skip = {}) noexcept {
+///
+/// This form covers the rows [row_lo, row_hi) of the list (the pairs whose first particle lies
+/// there) and hands each touching pair's force and torques to `sink` (force_sink.hpp): added to
+/// the particles at once, or kept per slot for a per-particle sum afterwards (threads).
+template <class Dim, class Law, class Sink>
+std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
+                                const neighbor::verlet_list<typename Dim::scalar, Dim::dim>& nl,
+                                std::array<std::vector<typename Dim::scalar>, Dim::dim>& xi,
+                                std::span<const pair_moduli<typename Dim::scalar>> moduli, std::size_t n_materials,
+                                typename Dim::scalar dt, std::span<const std::uint8_t> skip, std::size_t row_lo,
+                                std::size_t row_hi, Sink& sink) noexcept {
     using S = typename Dim::scalar;
     using P = pack2<S>;
     using M = typename P::mask;
@@ -107,20 +112,14 @@ std::size_t contact_forces(particle_store<Dim>& p, const Law& law,
     const std::uint8_t* const skp = skip.empty() ? nullptr : skip.data();
     const S* x[D];
     const S* v[D];
-    S* f[D];
     S* hist[D];
     const S* w[R];
-    S* t[R];
     for (int c = 0; c < D; ++c) {
         x[c] = p.x(c).data();
         v[c] = p.v(c).data();
-        f[c] = p.f(c).data();
         hist[c] = xi[c].data();
     }
-    for (int c = 0; c < R; ++c) {
-        w[c] = p.omega(c).data();
-        t[c] = p.torque(c).data();
-    }
+    for (int c = 0; c < R; ++c) w[c] = p.omega(c).data();
     const S mu = law.template friction<S>();
     const P pdt(dt), pmu(mu), zero(S(0)), one(S(1)), half(S(0.5));
     std::size_t touching = 0;
@@ -301,31 +300,24 @@ std::size_t contact_forces(particle_store<Dim>& p, const Law& law,
                     tj[c] = aj * nxf[c];
                 }
             }
-            for (int c = 0; c < D; ++c) {
-                f[c][i0] -= fj[c].lane(0);
-                f[c][j0] += fj[c].lane(0);
-            }
-            for (int c = 0; c < R; ++c) {
-                t[c][i0] -= ti[c].lane(0);
-                t[c][j0] -= tj[c].lane(0);
-            }
-            if (two) {
-                for (int c = 0; c < D; ++c) {
-                    f[c][i1] -= fj[c].lane(1);
-                    f[c][j1] += fj[c].lane(1);
-                }
+            const std::size_t kk[2] = {k0, k1}, ii[2] = {i0, i1}, jj[2] = {j0, j1};
+            for (int l = 0; l < (two ? 2 : 1); ++l) {
+                S fl[D], til[R], tjl[R];
+                for (int c = 0; c < D; ++c) fl[c] = fj[c].lane(l);
                 for (int c = 0; c < R; ++c) {
-                    t[c][i1] -= ti[c].lane(1);
-                    t[c][j1] -= tj[c].lane(1);
+                    til[c] = ti[c].lane(l);
+                    tjl[c] = tj[c].lane(l);
                 }
+                sink.contact(kk[l], ii[l], jj[l], fl, til, tjl);
             }
         }
     };
 
     // stage 1: a list built for fewer particles than the store holds covers only those
-    const std::size_t n = std::min(p.size(), nl.offsets().empty() ? std::size_t(0) : nl.offsets().size() - 1);
+    const std::size_t n =
+        std::min({p.size(), nl.offsets().empty() ? std::size_t(0) : nl.offsets().size() - 1, row_hi});
     std::size_t m = 0;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = row_lo; i < n; ++i) {
         const std::uint32_t k_end = off[i + 1];
         if (off[i] == k_end) continue;
         S xi_pos[D];
@@ -342,6 +334,7 @@ std::size_t contact_forces(particle_store<Dim>& p, const Law& law,
             const S rsum = ri + rad[j];
             if (!(dist2 < rsum * rsum) || dist2 <= S(0) || (skp && skp[k])) {
                 for (int c = 0; c < D; ++c) hist[c][k] = S(0);
+                sink.no_contact(k);
                 continue;
             }
             sc.slot[m] = k;
@@ -363,6 +356,18 @@ std::size_t contact_forces(particle_store<Dim>& p, const Law& law,
     flush(m);
     touching += m;
     return touching;
+}
+
+/// Every row of the list, forces and torques added to the particles at once.
+template <class Dim, class Law>
+std::size_t contact_forces(particle_store<Dim>& p, const Law& law,
+                           const neighbor::verlet_list<typename Dim::scalar, Dim::dim>& nl,
+                           std::array<std::vector<typename Dim::scalar>, Dim::dim>& xi,
+                           std::span<const pair_moduli<typename Dim::scalar>> moduli,
+                           std::size_t n_materials, typename Dim::scalar dt,
+                           std::span<const std::uint8_t> skip = {}) noexcept {
+    scatter_sink<Dim> sink(p);
+    return contact_forces_rows(p, law, nl, xi, moduli, n_materials, dt, skip, 0, p.size(), sink);
 }
 
 } // namespace floe::detail

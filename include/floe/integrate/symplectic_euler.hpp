@@ -18,14 +18,22 @@ struct symplectic_euler {
 
     template <class Dim>
     static void before_force(particle_store<Dim>& p, typename Dim::scalar dt) noexcept {
-        detail::kick(p, dt);
-        detail::drift(p, dt);
+        before_force(p, dt, 0, p.size());
     }
     template <class Dim>
     static void after_force(particle_store<Dim>&, typename Dim::scalar) noexcept {}
+    /// The same on the particles [lo, hi) only.
+    template <class Dim>
+    static void before_force(particle_store<Dim>& p, typename Dim::scalar dt, std::size_t lo, std::size_t hi) noexcept {
+        detail::kick(p, dt, lo, hi);
+        detail::drift(p, dt, lo, hi);
+    }
+    template <class Dim>
+    static void after_force(particle_store<Dim>&, typename Dim::scalar, std::size_t, std::size_t) noexcept {}
 };
 
 static_assert(Integrator<symplectic_euler, disk2d<double>>);
 static_assert(Integrator<symplectic_euler, sphere3d<float>>);
+static_assert(RangeIntegrator<symplectic_euler, disk2d<double>>);
 
 } // namespace floe::integrate

@@ -21,40 +21,38 @@
 namespace floe::integrate {
 
 namespace detail {
-/// v += h F / m and omega += h T / I for every particle.
+/// v += h F / m and omega += h T / I for the particles [lo, hi).
 template <class Dim>
-void kick(particle_store<Dim>& p, typename Dim::scalar h) noexcept {
+void kick(particle_store<Dim>& p, typename Dim::scalar h, std::size_t lo, std::size_t n) noexcept {
     using S = typename Dim::scalar;
-    const std::size_t n = p.size();
     const S* im = p.inv_mass().data();
     const S* ii = p.inv_inertia().data();
     for (int k = 0; k < Dim::dim; ++k) {
         S* v = p.v(k).data();
         const S* f = p.f(k).data();
-        for (std::size_t i = 0; i < n; ++i) v[i] += h * f[i] * im[i];
+        for (std::size_t i = lo; i < n; ++i) v[i] += h * f[i] * im[i];
     }
     for (int k = 0; k < Dim::rot_dim; ++k) {
         S* w = p.omega(k).data();
         const S* t = p.torque(k).data();
-        for (std::size_t i = 0; i < n; ++i) w[i] += h * t[i] * ii[i];
+        for (std::size_t i = lo; i < n; ++i) w[i] += h * t[i] * ii[i];
     }
 }
 
-/// x += dt v and orientation += dt omega for every particle.
+/// x += dt v and orientation += dt omega for the particles [lo, hi).
 template <class Dim>
-void drift(particle_store<Dim>& p, typename Dim::scalar dt) noexcept {
+void drift(particle_store<Dim>& p, typename Dim::scalar dt, std::size_t lo, std::size_t n) noexcept {
     using S = typename Dim::scalar;
-    const std::size_t n = p.size();
     for (int k = 0; k < Dim::dim; ++k) {
         S* x = p.x(k).data();
         const S* v = p.v(k).data();
-        for (std::size_t i = 0; i < n; ++i) x[i] += dt * v[i];
+        for (std::size_t i = lo; i < n; ++i) x[i] += dt * v[i];
     }
     S* q[Dim::orient_dim];
     const S* w[Dim::rot_dim];
     for (int k = 0; k < Dim::orient_dim; ++k) q[k] = p.orientation(k).data();
     for (int k = 0; k < Dim::rot_dim; ++k) w[k] = p.omega(k).data();
-    for (std::size_t i = 0; i < n; ++i) Dim::rotate(q, i, w, dt);
+    for (std::size_t i = lo; i < n; ++i) Dim::rotate(q, i, w, dt);
 }
 } // namespace detail
 
@@ -63,16 +61,26 @@ struct velocity_verlet {
 
     template <class Dim>
     static void before_force(particle_store<Dim>& p, typename Dim::scalar dt) noexcept {
-        detail::kick(p, typename Dim::scalar(0.5) * dt);
-        detail::drift(p, dt);
+        before_force(p, dt, 0, p.size());
     }
     template <class Dim>
     static void after_force(particle_store<Dim>& p, typename Dim::scalar dt) noexcept {
-        detail::kick(p, typename Dim::scalar(0.5) * dt);
+        after_force(p, dt, 0, p.size());
+    }
+    /// The same on the particles [lo, hi) only (one thread's share; see `RangeIntegrator`).
+    template <class Dim>
+    static void before_force(particle_store<Dim>& p, typename Dim::scalar dt, std::size_t lo, std::size_t hi) noexcept {
+        detail::kick(p, typename Dim::scalar(0.5) * dt, lo, hi);
+        detail::drift(p, dt, lo, hi);
+    }
+    template <class Dim>
+    static void after_force(particle_store<Dim>& p, typename Dim::scalar dt, std::size_t lo, std::size_t hi) noexcept {
+        detail::kick(p, typename Dim::scalar(0.5) * dt, lo, hi);
     }
 };
 
 static_assert(Integrator<velocity_verlet, disk2d<double>>);
 static_assert(Integrator<velocity_verlet, sphere3d<float>>);
+static_assert(RangeIntegrator<velocity_verlet, disk2d<double>>);
 
 } // namespace floe::integrate

@@ -11,6 +11,7 @@
 /// carry no force. Spans go stale when a bond is added.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -104,6 +105,45 @@ public:
         fn_[b] = S(0);
         for (auto& v : ft_) v[b] = S(0);
         for (auto& v : m_) v[b] = S(0);
+    }
+
+    /// After the particles were reordered (`new_index[old]`): renames the bonds' particles,
+    /// keeps first < second (swapping a bond's ends reverses its axis, shear force vector and
+    /// moment; in 2D the shear force is a component along the axis's normal and keeps its
+    /// sign), and sorts the bonds by (first, second) for locality. Bond indices change.
+    void renumber(std::span<const std::uint32_t> new_index) {
+        const std::size_t n = size();
+        for (std::size_t b = 0; b < n; ++b) {
+            std::uint32_t a = new_index[i_[b]], c = new_index[j_[b]];
+            if (a > c) {
+                std::swap(a, c);
+                for (auto& v : m_) v[b] = -v[b];
+                if constexpr (D == 3) {
+                    for (auto& v : ft_) v[b] = -v[b];
+                    for (auto& v : axis_) v[b] = -v[b];
+                }
+            }
+            i_[b] = a;
+            j_[b] = c;
+        }
+        std::vector<std::uint32_t> order(n);
+        for (std::size_t b = 0; b < n; ++b) order[b] = static_cast<std::uint32_t>(b);
+        std::stable_sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
+            return i_[x] != i_[y] ? i_[x] < i_[y] : j_[x] < j_[y];
+        });
+        const auto apply = [&](auto& v) {
+            auto old = v;
+            for (std::size_t b = 0; b < n; ++b) v[b] = old[order[b]];
+        };
+        apply(i_);
+        apply(j_);
+        for (auto* v : {&kn_a_, &kt_a_, &kn_i_, &kt_j_, &area_, &bend_mod_, &polar_mod_, &sigma_max_, &tau_max_, &fn_})
+            apply(*v);
+        for (auto& v : ft_) apply(v);
+        for (auto& v : m_) apply(v);
+        for (auto& v : axis_) apply(v);
+        apply(alive_);
+        apply(slot_);
     }
 
 private:

@@ -187,6 +187,31 @@ public:
         return radius_.empty() ? S(0) : r;
     }
 
+    /// Reorders the particles: the particle at index `order[n]` moves to index n (`order` is a
+    /// permutation of 0..size()-1). Stable ids stay with their particles.
+    void permute(std::span<const std::uint32_t> order) {
+        if (order.size() != size()) throw invalid_argument("a permutation must cover every particle");
+        const auto apply = [&](auto& v) {
+            auto old = v;
+            for (std::size_t n = 0; n < order.size(); ++n) v[n] = old[order[n]];
+        };
+        for (auto& c : x_) apply(c);
+        for (auto& c : v_) apply(c);
+        for (auto& c : f_) apply(c);
+        for (auto& c : w_) apply(c);
+        for (auto& c : t_) apply(c);
+        for (auto& c : q_) apply(c);
+        apply(radius_);
+        apply(mass_);
+        apply(inertia_);
+        apply(inv_mass_);
+        apply(inv_inertia_);
+        apply(material_);
+        apply(motion_);
+        apply(id_);
+        for (std::size_t n = 0; n < id_.size(); ++n) index_of_[id_[n]] = static_cast<std::uint32_t>(n);
+    }
+
 private:
     template <int N, class Arr>
     static Eigen::Matrix<S, N, 1> gather(const Arr& a, std::size_t i) noexcept {

@@ -1,0 +1,136 @@
+// SPDX-License-Identifier: MIT
+// Threads change nothing but the wall time: a scene stepped on 2 and 3 threads ends in the same
+// bits as on one thread (positions, velocities, spins, forces, bond histories, the break log),
+// for the bending beam loaded to fracture (2D and 3D) and a granular box under gravity that
+// flows and rebuilds its neighbour list. Without OpenMP, asking for more than one thread is
+// an error.
+#include <floe/floe.hpp>
+
+#include <doctest/doctest.h>
+
+#include <cstddef>
+#include <vector>
+
+namespace {
+
+/// Everything that evolves, flattened.
+template <class Sim>
+std::vector<double> state_of(const Sim& sim) {
+    std::vector<double> out;
+    const auto& p = sim.particles();
+    for (int k = 0; k < Sim::D; ++k) {
+        for (auto x : p.x(k)) out.push_back(double(x));
+        for (auto v : p.v(k)) out.push_back(double(v));
+        for (auto f : p.f(k)) out.push_back(double(f));
+    }
+    for (int k = 0; k < Sim::dimension::rot_dim; ++k) {
+        for (auto w : p.omega(k)) out.push_back(double(w));
+        for (auto t : p.torque(k)) out.push_back(double(t));
+    }
+    if constexpr (Sim::has_bonds) {
+        for (auto f : sim.bonds().normal_force()) out.push_back(double(f));
+        for (int k = 0; k < Sim::bond_store_type::T; ++k)
+            for (auto f : sim.bonds().shear_force(k)) out.push_back(double(f));
+    }
+    return out;
+}
+
+template <class Sim>
+void check_same(const Sim& a, const Sim& b) {
+    const auto sa = state_of(a), sb = state_of(b);
+    REQUIRE(sa.size() == sb.size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < sa.size(); ++i) differ += sa[i] != sb[i];
+    CHECK(differ == 0);
+    CHECK(a.contact_count() == b.contact_count());
+    REQUIRE(a.breaks().size() == b.breaks().size());
+    for (std::size_t i = 0; i < a.breaks().size(); ++i) {
+        CHECK(a.breaks()[i].step == b.breaks()[i].step);
+        CHECK(a.breaks()[i].first == b.breaks()[i].first);
+        CHECK(a.breaks()[i].second == b.breaks()[i].second);
+        CHECK(a.breaks()[i].sigma == b.breaks()[i].sigma);
+    }
+}
+
+template <class Dim>
+struct beam {
+    using model = floe::model<Dim, floe::contact::hertz, floe::bond::parallel_bond>;
+    floe::simulation<model> sim;
+    explicit beam(Dim dim, double d, unsigned threads)
+        : sim{dim, floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
+              floe::bond::parallel_bond{{.youngs_modulus = 1e9, .tensile_strength = 1e6}}} {
+        floe::scene::specimen_spec spec;
+        spec.d = d;
+        spec.speed = 2.0; // fast, so bonds break within a short run
+        spec.material = sim.add_material({920.0, 1e9, 0.3});
+        spec.tool_material = spec.material;
+        const auto sp = floe::scene::build_specimen(sim, spec);
+        floe::scene::bond_specimen(sim, sp);
+        sim.set_time_step(0.5 * sim.critical_time_step());
+        sim.set_threads(threads);
+    }
+};
+
+} // namespace
+
+TEST_CASE("threads: 1, 2 and 3 threads give the same bits on the 2D beam to fracture") {
+    if constexpr (!decltype(beam<floe::disk2d<double>>::sim)::openmp_enabled) {
+        beam<floe::disk2d<double>> one(floe::disk2d<double>{0.07}, 0.02, 1);
+        CHECK_THROWS_AS(one.sim.set_threads(2), floe::invalid_argument);
+        return;
+    }
+    beam<floe::disk2d<double>> one(floe::disk2d<double>{0.07}, 0.02, 1), two(floe::disk2d<double>{0.07}, 0.02, 2),
+        three(floe::disk2d<double>{0.07}, 0.02, 3);
+    REQUIRE(two.sim.threads() == 2);
+    for (int round = 0; round < 6; ++round) { // check along the way, not only at the end
+        one.sim.step(1500);
+        two.sim.step(1500);
+        three.sim.step(1500);
+        check_same(one.sim, two.sim);
+        check_same(one.sim, three.sim);
+    }
+    MESSAGE("bonds broken: " << one.sim.breaks().size());
+    CHECK(one.sim.breaks().size() > 10);
+}
+
+TEST_CASE("threads: 2 threads give the same bits on the 3D beam") {
+    if constexpr (!decltype(beam<floe::sphere3d<double>>::sim)::openmp_enabled) return;
+    beam<floe::sphere3d<double>> one(floe::sphere3d<double>{}, 0.02, 1), two(floe::sphere3d<double>{}, 0.02, 2);
+    one.sim.step(3000);
+    two.sim.step(3000);
+    check_same(one.sim, two.sim);
+    MESSAGE("3D bonds broken: " << one.sim.breaks().size());
+}
+
+TEST_CASE("threads: 2 threads give the same bits on a flowing granular box under gravity") {
+    using model = floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::no_bond>;
+    using sim_type = floe::simulation<model>;
+    if constexpr (!sim_type::openmp_enabled) return;
+    const auto make = [](unsigned threads) {
+        sim_type sim{floe::disk2d<double>{0.01}};
+        sim.add_material({});
+        floe::scene::granular_box_spec box;
+        box.per_side = 16;
+        box.speed = 2.0;
+        floe::scene::add_granular_box(sim, box);
+        sim.set_gravity({0.0, -9.81});
+        sim.set_time_step(0.2 * sim.critical_time_step());
+        sim.set_threads(threads);
+        return sim;
+    };
+    sim_type one = make(1), two = make(2);
+    const auto builds = one.neighbors().builds();
+    one.step(4000);
+    two.step(4000);
+    check_same(one, two);
+    CHECK(one.neighbors().builds() > builds + 2); // the threaded path went through rebuilds
+    CHECK(one.contact_count() > 0);
+}
+
+TEST_CASE("threads: set_threads(0) takes what OpenMP offers") {
+    using model = floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::no_bond>;
+    floe::simulation<model> sim{floe::disk2d<double>{0.01}};
+    sim.set_threads(0);
+    CHECK(sim.threads() == floe::simulation<model>::available_threads());
+    CHECK(sim.threads() >= 1);
+}
