@@ -127,6 +127,12 @@ public:
         requires(has_bonds)
     {
         detail::require_non_negative("bond tolerance", tolerance);
+        if (store_.empty()) return 0;
+        // no finer than the scalar resolves at the scene's coordinates (detail::roundoff_tolerance)
+        double extent = 0.0;
+        for (int k = 0; k < D; ++k)
+            for (scalar v : store_.x(k)) extent = std::max(extent, std::abs(double(v)));
+        tolerance = std::max(tolerance, scalar(detail::roundoff_tolerance<scalar>(extent, 2.0 * double(store_.min_radius()))));
         neighbor_list nl(scalar(2) * tolerance * store_.max_radius());
         std::array<std::span<const scalar>, D> x;
         for (int k = 0; k < D; ++k) x[k] = store_.x(k);
@@ -478,10 +484,16 @@ private:
 
 #ifdef _OPENMP
     // --- threads ---------------------------------------------------------------------------
-    // Each thread runs the contact loop over its share of the list's rows and the bond loop
-    // over its share of the bond chunks, keeping the forces per slot and per bond
-    // (force_sink.hpp); breaks are recorded after the loops in bond order; each thread then
-    // sums its share of the particles. The integrator's halves run on shares of the particles.
+    // One parallel region for all the steps of a `step(n)` call. Per step:
+    //   before_force on each thread's share of the particles; barrier
+    //   one thread: the breaks of the previous force evaluation (in bond order), the
+    //     neighbour list, the per-particle orders; barrier
+    //   each thread: its share of the list's rows (contacts) and of the bond chunks, the forces
+    //     kept per slot and per bond (force_sink.hpp); barrier
+    //   each thread: the forces of its particles summed in one-thread order, after_force
+    // A bond that breaks is not applied and is recorded (with the step, time and position of
+    // the break) before any later force evaluation, as on one thread, so every count of threads
+    // gives the same bits.
 
     static constexpr bool range_integrator = RangeIntegrator<integrator, dimension>;
 
@@ -490,39 +502,69 @@ private:
         return {n * std::size_t(t) / std::size_t(nt), n * std::size_t(t + 1) / std::size_t(nt)};
     }
 
-    template <class Fn>
-    void integrate_threaded(Fn&& half) {
-#pragma omp parallel num_threads(threads_)
-        {
-            const auto [lo, hi] = share(store_.size(), omp_get_thread_num(), omp_get_num_threads());
-            half(lo, hi);
-        }
-    }
-
-    void step_threaded(std::size_t n, scalar h) {
-        if (!forces_valid_) compute_forces_threaded(scalar(0));
-        for (std::size_t s = 0; s < n; ++s) {
-            if constexpr (range_integrator)
-                integrate_threaded([&](std::size_t lo, std::size_t hi) { integrator::before_force(store_, h, lo, hi); });
-            else
-                integrator::before_force(store_, h);
-            compute_forces_threaded(h);
-            if constexpr (range_integrator)
-                integrate_threaded([&](std::size_t lo, std::size_t hi) { integrator::after_force(store_, h, lo, hi); });
-            else
-                integrator::after_force(store_, h);
-            ++steps_;
-            time_ = clock_at(steps_);
-        }
-    }
-
     struct pending_break {
         std::size_t bond;
-        bond::break_mode mode;
-        scalar sigma, tau;
+        bond::break_record record;
     };
 
-    void compute_forces_threaded(scalar h) {
+    void step_threaded(std::size_t n, scalar h) {
+        pending_.resize(threads_);
+        for (auto& part : pending_) part.clear();
+        touching_parts_.assign(threads_, 0);
+        for (auto* v : {&contact_time_, &bond_time_, &pairs_done_, &rate_}) v->assign(threads_, 0.0);
+        const std::uint64_t base = steps_;
+        const bool initial = !forces_valid_;
+#pragma omp parallel num_threads(threads_)
+        {
+            const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+            const auto [lo, hi] = share(store_.size(), t, nt);
+            if (initial) {
+#pragma omp single
+                {
+                    prepare_threaded();
+                    if constexpr (has_contacts) balance(nt);
+                }
+                forces_share(scalar(0), t, nt);
+#pragma omp barrier
+                gather_share(lo, hi);
+            }
+            for (std::size_t s = 0; s < n; ++s) {
+                if constexpr (range_integrator) {
+                    integrator::before_force(store_, h, lo, hi);
+#pragma omp barrier
+                } else {
+#pragma omp barrier
+#pragma omp single
+                    integrator::before_force(store_, h);
+                }
+#pragma omp single
+                {
+                    steps_ = base + s;
+                    time_ = clock_at(steps_);
+                    commit_pending();
+                    prepare_threaded();
+                    if constexpr (has_contacts) balance(nt);
+                }
+                forces_share(h, t, nt);
+#pragma omp barrier
+                gather_share(lo, hi);
+                if constexpr (range_integrator) {
+                    integrator::after_force(store_, h, lo, hi);
+                } else {
+#pragma omp barrier
+#pragma omp single
+                    integrator::after_force(store_, h);
+                }
+            }
+        }
+        steps_ = base + n;
+        time_ = clock_at(steps_);
+        commit_pending();
+        forces_valid_ = true;
+    }
+
+    /// One thread, before the force loops: the neighbour list and the per-particle orders.
+    void prepare_threaded() {
         const std::size_t np = store_.size();
         if constexpr (has_contacts) {
             const auto builds = nl_.builds();
@@ -539,7 +581,7 @@ private:
             }
         }
         if constexpr (has_bonds) {
-            if (bond_incidence_.offsets.size() != np + 1 || bond_slots_.on.size() != bonds_.size()) {
+            if (bond_incidence_.offsets.size() != np + 1 || bond_slots_.items != bonds_.size()) {
                 const auto bi = bonds_.first();
                 const auto bj = bonds_.second();
                 bond_incidence_.build(
@@ -547,57 +589,105 @@ private:
                 bond_slots_.resize(bonds_.size());
             }
         }
-        pending_.resize(threads_);
-        touching_parts_.assign(threads_, 0);
+    }
+
+    /// Thread t's share of the contacts (the rows from pair `split_[t]` to `split_[t + 1]`)
+    /// and of the bonds (1/nt of the bond chunks, so the lanes pair the bonds as on one
+    /// thread). Contiguous shares keep each thread's particles in its own cache. Touching pairs
+    /// cost far more than the others and gather where the scene is compressed, so the contact
+    /// split moves with the measured times until the threads finish together (`balance`);
+    /// which thread computes an item never changes its result.
+    void forces_share(scalar h, int t, int nt) {
+        const std::size_t np = store_.size();
         detail::slot_sink<dimension> sink(contact_slots_, bond_slots_);
-#pragma omp parallel num_threads(threads_)
-        {
-            const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-            if constexpr (has_contacts) {
-                // rows split so that each thread gets about the same number of listed pairs
-                const auto off = nl_.offsets();
-                const std::size_t pairs = nl_.pair_count();
-                const auto row_at = [&](std::size_t k) {
-                    return std::size_t(std::lower_bound(off.begin(), off.end() - 1, std::uint32_t(k)) - off.begin());
-                };
-                const std::size_t lo = row_at(pairs * std::size_t(t) / std::size_t(nt));
-                const std::size_t hi = t + 1 == nt ? np : row_at(pairs * std::size_t(t + 1) / std::size_t(nt));
-                auto local = sink;
-                touching_parts_[std::size_t(t)] =
-                    detail::contact_forces_rows(store_, contact_, nl_, xi_, std::span<const pair_moduli<scalar>>(moduli_),
-                                                store_.materials().size(), h, std::span<const std::uint8_t>(skip_), lo,
-                                                hi, local);
-            }
-            if constexpr (has_bonds) {
-                constexpr std::size_t chunk = detail::bond_loop_detail::bond_chunk;
-                const std::size_t chunks = (bonds_.size() + chunk - 1) / chunk;
-                const auto [c_lo, c_hi] = share(chunks, t, nt);
-                auto& mine = pending_[std::size_t(t)];
-                mine.clear();
-                auto defer = [&](std::size_t b, bond::break_mode mode, scalar sigma, scalar tau) {
-                    mine.push_back({b, mode, sigma, tau});
-                };
-                auto local = sink;
-                detail::bond_forces_range(store_, bonds_, bond_, h, c_lo * chunk, c_hi * chunk, local, defer);
-            }
+        const double t0 = omp_get_wtime();
+        if constexpr (has_contacts) {
+            const auto off = nl_.offsets();
+            const auto row_at = [&](std::size_t k) {
+                return std::size_t(std::lower_bound(off.begin(), off.end() - 1, std::uint32_t(k)) - off.begin());
+            };
+            const std::size_t lo = t == 0 ? 0 : row_at(split_[std::size_t(t)]);
+            const std::size_t hi = t + 1 == nt ? np : row_at(split_[std::size_t(t) + 1]);
+            touching_parts_[std::size_t(t)] =
+                detail::contact_forces_rows(store_, contact_, nl_, xi_, std::span<const pair_moduli<scalar>>(moduli_),
+                                            store_.materials().size(), h, std::span<const std::uint8_t>(skip_), lo, hi,
+                                            sink);
+            pairs_done_[std::size_t(t)] = double(off[hi] - off[lo]);
         }
+        const double t1 = omp_get_wtime();
+        if constexpr (has_bonds) {
+            constexpr std::size_t chunk = detail::bond_loop_detail::bond_chunk;
+            const std::size_t chunks = (bonds_.size() + chunk - 1) / chunk;
+            const auto [c_lo, c_hi] = share(chunks, t, nt);
+            auto& mine = pending_[std::size_t(t)];
+            // a bond that breaks adds nothing in this step: its slot is cleared, and it stays
+            // intact in the store until commit_pending, so the gather still reads that slot
+            auto defer = [&](std::size_t b, bond::break_mode mode, scalar sigma, scalar tau) {
+                for (int c = 0; c < D; ++c) bond_slots_.f[std::size_t(c)][b] = scalar(0);
+                for (int c = 0; c < dimension::rot_dim; ++c)
+                    bond_slots_.t[std::size_t(c)][2 * b] = bond_slots_.t[std::size_t(c)][2 * b + 1] = scalar(0);
+                mine.push_back({b, make_break_record(b, mode, sigma, tau)});
+            };
+            detail::bond_forces_range(store_, bonds_, bond_, h, c_lo * chunk, c_hi * chunk, sink, defer);
+        }
+        const double t2 = omp_get_wtime();
+        contact_time_[std::size_t(t)] = t1 - t0;
+        bond_time_[std::size_t(t)] = t2 - t1;
+    }
+
+    /// One thread: moves the contact split so that each thread's contacts plus bonds take the
+    /// same time, from each thread's measured pairs per second (half way each step, so noise
+    /// does not make it swing).
+    void balance(int nt) {
+        const std::size_t n = std::size_t(nt);
+        const double pairs = double(nl_.pair_count());
+        if (split_.size() != n + 1 || split_.back() != std::size_t(pairs)) {
+            split_.resize(n + 1);
+            for (std::size_t t = 0; t <= n; ++t) split_[t] = std::size_t(pairs * double(t) / double(n));
+            return;
+        }
+        double rate_sum = 0.0, weighted = 0.0;
+        for (std::size_t t = 0; t < n; ++t) {
+            if (!(contact_time_[t] > 0.0) || !(pairs_done_[t] > 0.0)) return;
+            rate_[t] = pairs_done_[t] / contact_time_[t];
+            rate_sum += rate_[t];
+            weighted += rate_[t] * bond_time_[t];
+        }
+        const double finish = (pairs + weighted) / rate_sum; // every thread done at this time
+        double at = 0.0;
+        for (std::size_t t = 0; t + 1 < n; ++t) {
+            const double want = std::max(0.0, rate_[t] * (finish - bond_time_[t]));
+            const double now = double(split_[t + 1] - split_[t]);
+            at += 0.5 * (now + want);
+            split_[t + 1] = std::size_t(std::clamp(at, double(split_[t]), pairs));
+        }
+    }
+
+    void gather_share(std::size_t lo, std::size_t hi) {
+        detail::gather_forces(store_, lo, hi, has_contacts ? &contact_incidence_ : nullptr,
+                              has_contacts ? &contact_slots_ : nullptr, has_bonds ? &bond_incidence_ : nullptr,
+                              has_bonds ? &bond_slots_ : nullptr, has_bonds ? bonds_.alive().data() : nullptr,
+                              has_gravity_ ? gravity_.data() : nullptr);
+    }
+
+    /// One thread: the breaks found by the last force evaluation, in bond order.
+    void commit_pending() {
         touching_ = 0;
         for (std::size_t c : touching_parts_) touching_ += c;
-        if constexpr (has_bonds)
-            for (const auto& part : pending_)
-                for (const auto& pb : part) {
-                    record_break(pb.bond, pb.mode, pb.sigma, pb.tau);
-                    bonds_.break_bond(pb.bond);
-                }
-#pragma omp parallel num_threads(threads_)
-        {
-            const auto [lo, hi] = share(np, omp_get_thread_num(), omp_get_num_threads());
-            detail::gather_forces(store_, lo, hi, has_contacts ? &contact_incidence_ : nullptr,
-                                  has_contacts ? &contact_slots_ : nullptr, has_bonds ? &bond_incidence_ : nullptr,
-                                  has_bonds ? &bond_slots_ : nullptr, has_bonds ? bonds_.alive().data() : nullptr,
-                                  has_gravity_ ? gravity_.data() : nullptr);
+        if constexpr (has_bonds) {
+            // in bond order, as one thread finds them
+            auto& all = pending_all_;
+            all.clear();
+            for (auto& part : pending_) {
+                all.insert(all.end(), part.begin(), part.end());
+                part.clear();
+            }
+            std::sort(all.begin(), all.end(), [](const pending_break& x, const pending_break& y) { return x.bond < y.bond; });
+            for (const auto& pb : all) {
+                commit_break(pb.bond, pb.record);
+                bonds_.break_bond(pb.bond);
+            }
         }
-        forces_valid_ = true;
     }
 #endif
 
@@ -625,17 +715,25 @@ private:
             }
     }
 
-    void record_break(std::size_t b, bond::break_mode mode, scalar sigma, scalar tau) {
+    /// The record of bond b breaking in the step in progress (steps_ + 1, which ends at the
+    /// break time).
+    [[nodiscard]] bond::break_record make_break_record(std::size_t b, bond::break_mode mode, scalar sigma,
+                                                       scalar tau) const {
         const std::size_t i = bonds_.first()[b], j = bonds_.second()[b];
         const auto r = store_.radius();
         const vector c = (r[j] * store_.position(i) + r[i] * store_.position(j)) / (r[i] + r[j]);
         std::array<double, 3> pos{0, 0, 0};
         for (int k = 0; k < D; ++k) pos[std::size_t(k)] = double(c[k]);
-        // the step in progress is steps_ + 1; its end time is the break time
-        breaks_.push_back({clock_at(steps_ + 1), steps_ + 1, store_.ids()[i], store_.ids()[j], mode,
-                           double(sigma), double(tau), pos});
+        return {clock_at(steps_ + 1), steps_ + 1, store_.ids()[i], store_.ids()[j], mode, double(sigma), double(tau), pos};
+    }
+    /// Logs the break; the pair feels the contact law from the next step on.
+    void commit_break(std::size_t b, const bond::break_record& rec) {
+        breaks_.push_back(rec);
         if constexpr (has_contacts)
             if (!skip_.empty() && bonds_.slot()[b] != bond_store_type::npos) skip_[bonds_.slot()[b]] = 0;
+    }
+    void record_break(std::size_t b, bond::break_mode mode, scalar sigma, scalar tau) {
+        commit_break(b, make_break_record(b, mode, sigma, tau));
     }
 
     void add_bond_stiffness() {
@@ -723,6 +821,9 @@ private:
     std::vector<std::size_t> touching_parts_;
 #ifdef _OPENMP
     std::vector<std::vector<pending_break>> pending_;
+    std::vector<pending_break> pending_all_;
+    std::vector<std::size_t> split_;                              // contact split, in listed pairs
+    std::vector<double> contact_time_, bond_time_, pairs_done_, rate_; // per thread, last step
 #endif
 };
 

@@ -7,7 +7,8 @@
 /// ranges of pairs and bonds without writing to the same particle; `gather_forces` then sums,
 /// per particle, its contacts in slot order and its bonds in bond order: the order in which
 /// the one-thread loops add them. The sums are therefore the same bits whatever the number of
-/// threads (IEEE addition is deterministic; `a - b` is `a + (-b)`).
+/// threads (IEEE addition is deterministic; `a - b` is `a + (-b)`; a pair that does not touch
+/// adds +0, which leaves every sum as it is but may turn a -0 into +0).
 ///
 /// The per-particle order comes from `incidence`: for each particle, (item << 1 | side) in
 /// increasing item order, side 0 where the particle is the item's first particle, 1 where it
@@ -67,14 +68,14 @@ template <class S, int D, int R>
 struct item_forces {
     std::array<std::vector<S>, D> f;
     std::array<std::vector<S>, R> t;
-    std::vector<std::uint8_t> on; ///< contacts: touching in this step
+    std::size_t items = 0;
 
     /// Room for n items; grows with headroom, so a list that grows a little after a
     /// neighbour rebuild does not allocate again.
     void resize(std::size_t n) {
         for (auto& v : f) grow(v, n);
         for (auto& v : t) grow(v, 2 * n);
-        grow(on, n);
+        items = n;
     }
 
 private:
@@ -93,10 +94,9 @@ struct slot_sink {
     static constexpr int R = Dim::rot_dim;
     S* cf[D];
     S* ct[R];
-    std::uint8_t* con;
     S* bf[D];
     S* bt[R];
-    slot_sink(item_forces<S, D, R>& contacts, item_forces<S, D, R>& bonds) noexcept : con(contacts.on.data()) {
+    slot_sink(item_forces<S, D, R>& contacts, item_forces<S, D, R>& bonds) noexcept {
         for (int c = 0; c < D; ++c) {
             cf[c] = contacts.f[c].data();
             bf[c] = bonds.f[c].data();
@@ -112,9 +112,13 @@ struct slot_sink {
             ct[c][2 * k] = -ti[c];
             ct[c][2 * k + 1] = -tj[c];
         }
-        con[k] = 1;
     }
-    void no_contact(std::size_t k) noexcept { con[k] = 0; }
+    /// A listed pair that does not touch adds zeros (cheaper in the gather than a test whose
+    /// outcome changes from pair to pair; x + 0 = x).
+    void no_contact(std::size_t k) noexcept {
+        for (int c = 0; c < D; ++c) cf[c][k] = S(0);
+        for (int c = 0; c < R; ++c) ct[c][2 * k] = ct[c][2 * k + 1] = S(0);
+    }
     void bond(std::size_t b, std::size_t, std::size_t, const S* fj, const S* tj, const S* ti) noexcept {
         for (int c = 0; c < D; ++c) bf[c][b] = fj[c];
         for (int c = 0; c < R; ++c) {
@@ -151,7 +155,7 @@ private:
     std::vector<std::uint32_t> scratch_;
 };
 
-/// f and torque of the particles [lo, hi) from zero: their contacts (those touching), then
+/// f and torque of the particles [lo, hi) from zero: their contacts (zero where not touching), then
 /// their bonds (those intact), each in increasing order, then gravity on free particles.
 template <class Dim>
 void gather_forces(particle_store<Dim>& p, std::size_t lo, std::size_t hi, const incidence* contacts,
@@ -176,7 +180,6 @@ void gather_forces(particle_store<Dim>& p, std::size_t lo, std::size_t hi, const
             const std::uint32_t* e = contacts->entries.data();
             for (std::uint32_t q = contacts->offsets[i]; q < contacts->offsets[i + 1]; ++q) {
                 const std::uint32_t k = e[q] >> 1, side = e[q] & 1u;
-                if (!cforces->on[k]) continue;
                 for (int c = 0; c < D; ++c) fi[c] += sign[side] * cforces->f[c][k];
                 for (int c = 0; c < R; ++c) ti[c] += cforces->t[c][2 * std::size_t(k) + side];
             }

@@ -6,8 +6,8 @@
 /// only halves the instruction count and, on SSE2, the cost of the square roots and divisions
 /// (one sqrtpd costs what one sqrtsd does).
 ///
-/// With SSE2 (every x86-64 target) `pack2<double>` is one `__m128d`; other scalars and targets
-/// get the plain two-element fallback, which the compiler may vectorise or not.
+/// With SSE2 (every x86-64 target) `pack2<double>` is one `__m128d` and `pack2<float>` the low
+/// half of an `__m128`; other scalars and targets get the plain two-element fallback.
 ///
 /// Masks: comparisons give a `pack2_mask<S>`; `select(m, a, b)` takes a where m is set.
 #pragma once
@@ -127,6 +127,64 @@ struct pack2<double> {
     }
     friend pack2 select(pack2_mask<double> m, pack2 a, pack2 b) noexcept {
         return _mm_or_pd(_mm_and_pd(m.m, a.v), _mm_andnot_pd(m.m, b.v));
+    }
+};
+
+template <>
+struct pack2_mask<float> {
+    __m128 m;
+    [[nodiscard]] bool lane(int l) const noexcept { return (_mm_movemask_ps(m) >> l) & 1; }
+    [[nodiscard]] bool any() const noexcept { return (_mm_movemask_ps(m) & 3) != 0; }
+    friend pack2_mask operator&(pack2_mask a, pack2_mask b) noexcept { return {_mm_and_ps(a.m, b.m)}; }
+    friend pack2_mask operator|(pack2_mask a, pack2_mask b) noexcept { return {_mm_or_ps(a.m, b.m)}; }
+    [[nodiscard]] static pack2_mask from(bool a, bool b) noexcept {
+        const int x = a ? -1 : 0, y = b ? -1 : 0;
+        return {_mm_castsi128_ps(_mm_setr_epi32(x, y, x, y))};
+    }
+};
+
+/// Two floats in the low half of an SSE register; the high half holds a copy of them, so it
+/// never computes on stale data (no spurious NaN or denormal operands).
+template <>
+struct pack2<float> {
+    using scalar = float;
+    using mask = pack2_mask<float>;
+    __m128 v;
+
+    pack2() noexcept = default;
+    pack2(__m128 x) noexcept : v(x) {}
+    pack2(float a) noexcept : v(_mm_set1_ps(a)) {} // NOLINT: broadcast, as in the fallback
+    pack2(float a, float b) noexcept : v(_mm_setr_ps(a, b, a, b)) {}
+    [[nodiscard]] static pack2 load(const float* p) noexcept {
+        const __m128 lo = _mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(p));
+        return _mm_movelh_ps(lo, lo);
+    }
+    [[nodiscard]] static pack2 gather(const float* p, std::size_t i, std::size_t j) noexcept {
+        const __m128 lo = _mm_unpacklo_ps(_mm_load_ss(p + i), _mm_load_ss(p + j));
+        return _mm_movelh_ps(lo, lo);
+    }
+    void store(float* p) const noexcept { _mm_storel_pi(reinterpret_cast<__m64*>(p), v); }
+    [[nodiscard]] float lane(int l) const noexcept {
+        return l == 0 ? _mm_cvtss_f32(v) : _mm_cvtss_f32(_mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 1, 1, 1)));
+    }
+
+    friend pack2 operator+(pack2 a, pack2 b) noexcept { return _mm_add_ps(a.v, b.v); }
+    friend pack2 operator-(pack2 a, pack2 b) noexcept { return _mm_sub_ps(a.v, b.v); }
+    friend pack2 operator*(pack2 a, pack2 b) noexcept { return _mm_mul_ps(a.v, b.v); }
+    friend pack2 operator/(pack2 a, pack2 b) noexcept { return _mm_div_ps(a.v, b.v); }
+    friend pack2 operator-(pack2 a) noexcept { return _mm_xor_ps(a.v, _mm_set1_ps(-0.0f)); }
+    friend pack2_mask<float> operator<(pack2 a, pack2 b) noexcept { return {_mm_cmplt_ps(a.v, b.v)}; }
+    friend pack2_mask<float> operator>(pack2 a, pack2 b) noexcept { return {_mm_cmpgt_ps(a.v, b.v)}; }
+    friend pack2_mask<float> operator<=(pack2 a, pack2 b) noexcept { return {_mm_cmple_ps(a.v, b.v)}; }
+    friend pack2_mask<float> operator!=(pack2 a, pack2 b) noexcept { return {_mm_cmpneq_ps(a.v, b.v)}; }
+    friend pack2 sqrt(pack2 a) noexcept { return _mm_sqrt_ps(a.v); }
+    friend pack2 abs(pack2 a) noexcept { return _mm_andnot_ps(_mm_set1_ps(-0.0f), a.v); }
+    friend pack2 copysign(pack2 mag, pack2 sgn) noexcept {
+        const __m128 sign = _mm_set1_ps(-0.0f);
+        return _mm_or_ps(_mm_andnot_ps(sign, mag.v), _mm_and_ps(sign, sgn.v));
+    }
+    friend pack2 select(pack2_mask<float> m, pack2 a, pack2 b) noexcept {
+        return _mm_or_ps(_mm_and_ps(m.m, a.v), _mm_andnot_ps(m.m, b.v));
     }
 };
 

@@ -5,15 +5,26 @@
 /// Three-point bending: a beam of hexagonal rows (length 700 mm, nominal height 70 mm,
 /// thickness b = h_d = 70 mm) on two supports 500 mm apart, loaded at mid-span from the top by
 /// a pin moving down at constant speed. Supports and pin are particles of radius
-/// `tool_radius` (2D disks; in 3D one sphere per HCP layer, i.e. a row of spheres across the
-/// thickness). Each tool is placed touching (zero overlap) the beam particle nearest to its
-/// nominal position in the same layer, so the span is exact and the load builds from the
-/// first step without an initial gap or impact.
+/// `tool_radius` (2D disks; in 3D one sphere per close-packed layer, i.e. a row of spheres across
+/// the thickness, each at its layer's z). Each tool sits at its nominal x (mid-span, or half the
+/// span either side of it), so the span is exact, and is brought along the loading direction
+/// (down for the pin, up for a support) until it touches the specimen: it touches at least one
+/// specimen particle and overlaps none, so the load builds from the first step without an
+/// initial gap or impact. In 2D that particle is the one of the top (bottom) row nearest to the
+/// tool. In 3D a tool sphere wider than the layer spacing also reaches over the neighbouring
+/// layers, whose edge rows can stand higher (HCP B layers sit d sqrt(3)/6 higher, FCC C layers
+/// d sqrt(3)/3): touching only the nearest particle of its own layer, it would start pressed
+/// up to 0.4 d into them (FCC, d = 5 mm) and break bonds in the first steps.
 ///
 /// Uniaxial compression: a block of hexagonal rows (width 100 mm, nominal height 250 mm,
 /// thickness 100 mm) between two plates. A plate is one particle of the specimen's diameter
-/// directly below (above) each particle of the bottom (top) row, touching it: the bottom plate
-/// is fixed, the top plate driven down at constant speed. Plate particles are not bonded.
+/// directly below (above) each particle of the bottom (top) row of each layer, placed by the
+/// same rule as the bending tools: at that particle's x and z, brought along y until it touches
+/// the specimen with zero overlap. In 2D and HCP it touches its own particle, d away; in FCC a
+/// plate particle under a C layer, or over an A layer next to a C layer, would start 0.08 d deep
+/// in the neighbouring layers' edge rows and touches those instead, 0.15 d off its own particle.
+/// The bottom plate is fixed, the top plate driven down at constant speed. Plate particles are
+/// not bonded.
 ///
 /// `bond_specimen` then bonds every touching pair of specimen particles (never a tool).
 #pragma once
@@ -26,11 +37,12 @@
 
 #include <algorithm>
 #include <array>
-#include <span>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
+#include <utility>
 #include <vector>
 
 namespace floe::scene {
@@ -82,6 +94,70 @@ struct specimen {
     /// bending: the central rows at mid-span (`gauge_near`) and over both supports
     /// (`gauge_far`); compression: the rows at 1/4 and 3/4 of the height.
     std::vector<particle_id> gauge_near, gauge_far;
+};
+
+/// The lattice sites bucketed into columns along y over the x-z plane, `reach` wide, so that a
+/// tool placement looks only at the sites it can touch (a 3D block at d = 2.5 mm has 2e5 sites
+/// and 4e3 plate particles).
+class site_columns {
+public:
+    /// `reach`: the largest centre distance at which a tool touches a site (tool radius + d/2).
+    site_columns(const std::vector<site>& sites, double reach) : reach_(reach) {
+        double x1 = -std::numeric_limits<double>::infinity(), z1 = x1;
+        for (const auto& s : sites) {
+            x0_ = std::min(x0_, s.x);
+            z0_ = std::min(z0_, s.z);
+            x1 = std::max(x1, s.x);
+            z1 = std::max(z1, s.z);
+        }
+        nx_ = static_cast<std::size_t>((x1 - x0_) / reach_) + 1;
+        nz_ = static_cast<std::size_t>((z1 - z0_) / reach_) + 1;
+        start_.assign(nx_ * nz_ + 1, 0);
+        for (const auto& s : sites) ++start_[column(s.x, s.z) + 1];
+        for (std::size_t c = 0; c < nx_ * nz_; ++c) start_[c + 1] += start_[c];
+        index_.resize(sites.size());
+        auto fill = start_;
+        for (std::size_t k = 0; k < sites.size(); ++k) index_[fill[column(sites[k].x, sites[k].z)]++] = k;
+    }
+
+    /// The centre height y at which a tool centred at (x, ., z), brought along y from above
+    /// (side = +1) or below (side = -1), first touches a site: the lowest (highest) y at which it
+    /// overlaps none. Each site within `reach` in the x-z plane at horizontal distance r_h stops
+    /// it at y_s + side sqrt(reach^2 - r_h^2); the tool stops at the first of these. NaN when no
+    /// site is within reach.
+    [[nodiscard]] double touching_height(const std::vector<site>& sites, double x, double z, double side) const {
+        double best = std::numeric_limits<double>::quiet_NaN();
+        const double reach2 = reach_ * reach_;
+        const auto [cx, cz] = cell(x, z);
+        for (long ix = cx - 1; ix <= cx + 1; ++ix)
+            for (long iz = cz - 1; iz <= cz + 1; ++iz) {
+                if (ix < 0 || iz < 0 || ix >= long(nx_) || iz >= long(nz_)) continue;
+                const std::size_t c = std::size_t(ix) * nz_ + std::size_t(iz);
+                for (std::size_t k = start_[c]; k < start_[c + 1]; ++k) {
+                    const site& s = sites[index_[k]];
+                    const double dx = x - s.x, dz = z - s.z;
+                    const double h2 = dx * dx + dz * dz;
+                    if (h2 >= reach2) continue;
+                    const double y = s.y + side * std::sqrt(reach2 - h2);
+                    if (std::isnan(best) || side * (y - best) > 0) best = y;
+                }
+            }
+        return best;
+    }
+
+private:
+    [[nodiscard]] std::pair<long, long> cell(double x, double z) const noexcept {
+        return {static_cast<long>(std::floor((x - x0_) / reach_)), static_cast<long>(std::floor((z - z0_) / reach_))};
+    }
+    [[nodiscard]] std::size_t column(double x, double z) const noexcept {
+        const auto [ix, iz] = cell(x, z);
+        return std::size_t(std::clamp(ix, 0L, long(nx_) - 1)) * nz_ + std::size_t(std::clamp(iz, 0L, long(nz_) - 1));
+    }
+
+    double reach_;
+    double x0_ = std::numeric_limits<double>::infinity(), z0_ = x0_;
+    std::size_t nx_ = 1, nz_ = 1;
+    std::vector<std::size_t> start_, index_;
 };
 
 /// Builds the specimen and its tools in `sim`. Dimension 2 builds disks (the disk thickness
@@ -163,46 +239,44 @@ specimen build_specimen(Sim& sim, const specimen_spec& spec) {
         }
     }
 
+    // every tool particle: nominal x and z, y where it touches the specimen without overlap
+    const double reach = bending ? spec.tool_radius + d / 2 : d;
+    const site_columns columns(sites, reach);
+    // the centre height of a tool brought from above (+1) or below (-1) onto the specimen
+    auto touching = [&](double x, double z, double side) {
+        const double y = columns.touching_height(sites, x, z, side);
+        // cannot happen for a valid spec (every x inside the beam is within d/2 of a site)
+        if (std::isnan(y)) throw invalid_argument("a tool has no specimen particle within reach");
+        return y;
+    };
+
     // top and bottom row of each layer (B layers of HCP sit d sqrt(3)/6 higher)
     std::vector<double> lay_lo(out.layers, std::numeric_limits<double>::infinity()), lay_hi(out.layers, -lay_lo[0]);
+    std::vector<double> lay_z(out.layers, 0.0);
     for (const auto& s : sites) {
         lay_lo[s.layer] = std::min(lay_lo[s.layer], s.y);
         lay_hi[s.layer] = std::max(lay_hi[s.layer], s.y);
+        lay_z[s.layer] = s.z;
     }
     auto in_edge_row = [&](const site& s, bool top) {
         return top ? s.y >= lay_hi[s.layer] - 1e-6 * d : s.y <= lay_lo[s.layer] + 1e-6 * d;
     };
-    // the site of a layer's top or bottom row nearest to x
-    auto nearest = [&](std::size_t layer, bool top, double x) {
-        const site* best = nullptr;
-        for (const auto& s : sites) {
-            if (s.layer != layer || !in_edge_row(s, top)) continue;
-            if (!best || std::abs(s.x - x) < std::abs(best->x - x)) best = &s;
-        }
-        return best;
-    };
 
     for (std::size_t layer = 0; layer < out.layers; ++layer) {
+        const double z = lay_z[layer];
         if (bending) {
-            const double rt = spec.tool_radius, reach = rt + d / 2;
-            // tool touching site s from above (+1) or below (-1) at horizontal position x
-            auto touching = [&](const site& s, double x, double side) {
-                const double dx = x - s.x;
-                return s.y + side * std::sqrt(std::max(reach * reach - dx * dx, 0.0));
-            };
-            const double mid = spec.length / 2;
-            const site* top = nearest(layer, true, mid);
-            out.loaded.push_back(add(mid, touching(*top, mid, +1), top->z, rt, spec.tool_material, motion::driven, -spec.speed));
-            for (double x : {mid - spec.span / 2, mid + spec.span / 2}) {
-                const site* bot = nearest(layer, false, x);
-                out.fixed.push_back(add(x, touching(*bot, x, -1), bot->z, rt, spec.tool_material, motion::fixed, 0.0));
-            }
+            const double rt = spec.tool_radius, mid = spec.length / 2;
+            out.loaded.push_back(add(mid, touching(mid, z, +1), z, rt, spec.tool_material, motion::driven, -spec.speed));
+            for (double x : {mid - spec.span / 2, mid + spec.span / 2})
+                out.fixed.push_back(add(x, touching(x, z, -1), z, rt, spec.tool_material, motion::fixed, 0.0));
         } else {
             for (const auto& s : sites) {
                 if (s.layer != layer) continue;
-                if (in_edge_row(s, false)) out.fixed.push_back(add(s.x, s.y - d, s.z, d / 2, spec.tool_material, motion::fixed, 0.0));
+                if (in_edge_row(s, false))
+                    out.fixed.push_back(add(s.x, touching(s.x, s.z, -1), s.z, d / 2, spec.tool_material, motion::fixed, 0.0));
                 if (in_edge_row(s, true))
-                    out.loaded.push_back(add(s.x, s.y + d, s.z, d / 2, spec.tool_material, motion::driven, -spec.speed));
+                    out.loaded.push_back(
+                        add(s.x, touching(s.x, s.z, +1), s.z, d / 2, spec.tool_material, motion::driven, -spec.speed));
             }
         }
     }
@@ -210,6 +284,10 @@ specimen build_specimen(Sim& sim, const specimen_spec& spec) {
 }
 
 /// Bonds every touching pair of specimen particles (not the tools). Returns the bond count.
+/// `tolerance` is the gap, relative to the radius sum, that still counts as touching; it is
+/// raised to `roundoff_tolerance` of the specimen's extent where S is too coarse for it
+/// (float: the default 1e-6 lost 11 % of the bonds of the 2D beam at d = 10 mm, 16 % at 2.5 mm),
+/// so float and double scenes get the same bonds.
 template <class Sim>
 std::size_t bond_specimen(Sim& sim, const specimen& sp, double tolerance = 1e-6) {
     using S = typename Sim::scalar;
@@ -217,9 +295,13 @@ std::size_t bond_specimen(Sim& sim, const specimen& sp, double tolerance = 1e-6)
     const particle_id lo = sp.first_specimen;
     std::size_t made = 0;
     // the specimen is the contiguous id range [lo, hi): a neighbour search over it alone
-    neighbor::verlet_list<S, Sim::D> nl(S(2 * tolerance) * S(sp.spec.d));
     std::array<std::span<const S>, Sim::D> x;
     for (int k = 0; k < Sim::D; ++k) x[k] = p.x(k).subspan(p.index_of(lo), sp.specimen_particles);
+    double extent = 0.0;
+    for (int k = 0; k < Sim::D; ++k)
+        for (const S v : x[k]) extent = std::max(extent, std::abs(double(v)));
+    tolerance = std::max(tolerance, floe::detail::roundoff_tolerance<S>(extent, sp.spec.d));
+    neighbor::verlet_list<S, Sim::D> nl(S(2 * tolerance) * S(sp.spec.d));
     nl.build(x, p.radius().subspan(p.index_of(lo), sp.specimen_particles));
     const auto off = nl.offsets();
     const auto nb = nl.partners();
