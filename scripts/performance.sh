@@ -69,7 +69,7 @@ bending_bin=$build_dir/examples/three_point_bending
 # --- 2. peers ---------------------------------------------------------------------------
 if [[ $peers == 1 ]]; then
     log "scripts/peers.sh --out build/peers"
-    scripts/peers.sh --out build/peers
+    scripts/peers.sh --out build/peers ${build_dir:+--build-dir "$build_dir"}
 fi
 
 # --- 3. benchmarks ----------------------------------------------------------------------

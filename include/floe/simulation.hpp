@@ -321,19 +321,32 @@ public:
     }
 
     // --- threads -------------------------------------------------------------------------
-    /// Threads for the step (default 1). 0 takes every thread OpenMP offers. Results do not
-    /// depend on the count: with more than one thread every force is summed per particle in
-    /// the order one thread uses, so any count gives the same bits. Throws
-    /// `floe::invalid_argument` above 1 when the including code is not compiled with OpenMP.
+    /// Threads for the step (default 1). 0: automatic, every thread OpenMP offers for a scene
+    /// large enough to gain from them, one for a small one (each step of a threaded run pays
+    /// for a few barriers, several microseconds each on a virtual machine, which a scene of a
+    /// few thousand bonds does not win back; see `auto_work_per_thread`). Results do not depend
+    /// on the count: with more than one thread every force is summed per particle in the order
+    /// one thread uses, so any count gives the same bits. Throws `floe::invalid_argument` above
+    /// 1 when the including code is not compiled with OpenMP.
     void set_threads(unsigned n) {
-        const unsigned avail = available_threads();
-        if (n == 0) n = avail;
         if (n > 1 && !openmp_enabled)
             throw invalid_argument("threads = " + std::to_string(n) +
                                    " needs OpenMP: compile with it (CMake: FLOE_OPENMP=ON) or use 1");
-        threads_ = n;
+        auto_threads_ = n == 0;
+        threads_ = n == 0 ? available_threads() : n;
     }
-    [[nodiscard]] unsigned threads() const noexcept { return threads_; }
+    /// The threads the next step uses.
+    [[nodiscard]] unsigned threads() const noexcept {
+        if (!auto_threads_) return threads_;
+        std::size_t work = store_.size();
+        if constexpr (has_bonds) work += bonds_.size();
+        if constexpr (has_contacts) work += nl_.pair_count() > 0 ? nl_.pair_count() : std::size_t(D) * store_.size();
+        return unsigned(std::clamp<std::size_t>(work / auto_work_per_thread, 1, threads_));
+    }
+    /// With `set_threads(0)`: each thread gets at least this many items (particles + bonds +
+    /// listed pairs). Measured on the 2D bending beam (docs/performance-notes.md): two threads
+    /// lose at d = 10 mm (about 3,800 items) and win at d = 5 mm (about 15,000).
+    static constexpr std::size_t auto_work_per_thread = 6000;
     /// Whether this translation unit was compiled with OpenMP.
 #ifdef _OPENMP
     static constexpr bool openmp_enabled = true;
@@ -356,8 +369,8 @@ public:
         if (store_.empty()) throw invalid_argument("the scene is empty: add particles before stepping");
         const auto h = static_cast<scalar>(dt_);
 #ifdef _OPENMP
-        if (threads_ > 1) {
-            step_threaded(n, h);
+        if (const unsigned team = threads(); team > 1) {
+            step_threaded(n, h, team);
             return;
         }
 #endif
@@ -507,14 +520,14 @@ private:
         bond::break_record record;
     };
 
-    void step_threaded(std::size_t n, scalar h) {
-        pending_.resize(threads_);
+    void step_threaded(std::size_t n, scalar h, unsigned team) {
+        pending_.resize(team);
         for (auto& part : pending_) part.clear();
-        touching_parts_.assign(threads_, 0);
-        for (auto* v : {&contact_time_, &bond_time_, &pairs_done_, &rate_}) v->assign(threads_, 0.0);
+        touching_parts_.assign(team, 0);
+        for (auto* v : {&contact_time_, &bond_time_, &pairs_done_, &rate_}) v->assign(team, 0.0);
         const std::uint64_t base = steps_;
         const bool initial = !forces_valid_;
-#pragma omp parallel num_threads(threads_)
+#pragma omp parallel num_threads(team)
         {
             const int t = omp_get_thread_num(), nt = omp_get_num_threads();
             const auto [lo, hi] = share(store_.size(), t, nt);
@@ -572,6 +585,7 @@ private:
             if (nl_.builds() != builds || contact_incidence_.offsets.size() != np + 1) {
                 const auto off = nl_.offsets();
                 const auto nb = nl_.partners();
+                detail::reserve_headroom(row_of_, nl_.pair_count());
                 row_of_.resize(nl_.pair_count());
                 for (std::size_t i = 0; i + 1 < off.size(); ++i)
                     for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) row_of_[k] = static_cast<std::uint32_t>(i);
@@ -814,6 +828,7 @@ private:
     std::uint64_t step_base_ = 0;
     std::size_t touching_ = 0;
     unsigned threads_ = 1;
+    bool auto_threads_ = false;
     // per-slot and per-bond forces and the per-particle order for the threaded step
     detail::incidence contact_incidence_, bond_incidence_;
     detail::item_forces<scalar, D, dimension::rot_dim> contact_slots_, bond_slots_;

@@ -53,7 +53,8 @@ long allocations_during(Sim& sim, std::size_t steps) {
 }
 } // namespace
 
-TEST_CASE("allocation: no heap allocation in 1000 steps of the loaded bending beam") {
+namespace {
+void loaded_beam_allocations(unsigned threads) {
     using model = floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::parallel_bond>;
     floe::simulation<model> sim{floe::disk2d<double>{0.07}};
     sim.add_material({});
@@ -63,13 +64,14 @@ TEST_CASE("allocation: no heap allocation in 1000 steps of the loaded bending be
     const auto sp = floe::scene::build_specimen(sim, spec);
     floe::scene::bond_specimen(sim, sp);
     sim.set_time_step(0.5 * sim.critical_time_step());
+    sim.set_threads(threads);
     warm_up(sim, 200);
     const long n = allocations_during(sim, 1000);
     REQUIRE(sim.breaks().empty());
     CHECK(n == 0);
 }
 
-TEST_CASE("allocation: no heap allocation in 1000 steps of a flowing granular box") {
+void flowing_box_allocations(unsigned threads) {
     using model = floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::no_bond>;
     floe::simulation<model> sim{floe::disk2d<double>{0.01}};
     sim.add_material({});
@@ -78,9 +80,26 @@ TEST_CASE("allocation: no heap allocation in 1000 steps of a flowing granular bo
     box.speed = 2.0;
     floe::scene::add_granular_box(sim, box);
     sim.set_time_step(0.2 * sim.critical_time_step());
+    sim.set_threads(threads);
     warm_up(sim, 1000);
     const auto builds = sim.neighbors().builds();
     const long n = allocations_during(sim, 1000);
     MESSAGE("neighbour rebuilds during the counted steps: " << sim.neighbors().builds() - builds);
+    CHECK(sim.neighbors().builds() > builds);
     CHECK(n == 0);
+}
+} // namespace
+
+TEST_CASE("allocation: no heap allocation in 1000 steps of the loaded bending beam") { loaded_beam_allocations(1); }
+
+TEST_CASE("allocation: no heap allocation in 1000 steps of the loaded bending beam on 2 threads") {
+    if (floe::simulation<floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::parallel_bond>>::openmp_enabled)
+        loaded_beam_allocations(2);
+}
+
+TEST_CASE("allocation: no heap allocation in 1000 steps of a flowing granular box") { flowing_box_allocations(1); }
+
+TEST_CASE("allocation: no heap allocation in 1000 steps of a flowing granular box on 2 threads") {
+    if (floe::simulation<floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::no_bond>>::openmp_enabled)
+        flowing_box_allocations(2);
 }

@@ -127,10 +127,16 @@ TEST_CASE("threads: 2 threads give the same bits on a flowing granular box under
     CHECK(one.contact_count() > 0);
 }
 
-TEST_CASE("threads: set_threads(0) takes what OpenMP offers") {
-    using model = floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::no_bond>;
-    floe::simulation<model> sim{floe::disk2d<double>{0.01}};
-    sim.set_threads(0);
-    CHECK(sim.threads() == floe::simulation<model>::available_threads());
-    CHECK(sim.threads() >= 1);
+TEST_CASE("threads: set_threads(0) uses every thread on a large scene and one on a small one") {
+    using dim = floe::disk2d<double>;
+    beam<dim> small(dim{0.07}, 0.02, 0), large(dim{0.07}, 0.0025, 0);
+    const unsigned avail = decltype(small.sim)::available_threads();
+    CHECK(small.sim.threads() == 1);
+    CHECK(large.sim.threads() == avail);
+    small.sim.step(10);
+    large.sim.step(10);
+    CHECK(small.sim.threads() == 1);
+    CHECK(large.sim.threads() == avail);
+    large.sim.set_threads(1);
+    CHECK(large.sim.threads() == 1);
 }

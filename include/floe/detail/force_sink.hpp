@@ -17,6 +17,7 @@
 
 #include <floe/store/particle_store.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -136,15 +137,17 @@ struct incidence {
     /// `first(e)`, `second(e)`: the particles of item e, for e in [0, items).
     template <class First, class Second>
     void build(std::size_t n, std::size_t items, First&& first, Second&& second) {
-        offsets.assign(n + 1, 0);
+        grow(offsets, n + 1);
+        std::fill(offsets.begin(), offsets.end(), 0u);
         for (std::size_t e = 0; e < items; ++e) {
             ++offsets[first(e) + 1];
             ++offsets[second(e) + 1];
         }
         for (std::size_t i = 0; i < n; ++i) offsets[i + 1] += offsets[i];
-        entries.resize(2 * items);
+        grow(entries, 2 * items);
         std::vector<std::uint32_t>& fill = scratch_;
-        fill.assign(offsets.begin(), offsets.end() - 1);
+        grow(fill, n);
+        std::copy(offsets.begin(), offsets.end() - 1, fill.begin());
         for (std::size_t e = 0; e < items; ++e) {
             entries[fill[first(e)]++] = static_cast<std::uint32_t>(e << 1);
             entries[fill[second(e)]++] = static_cast<std::uint32_t>((e << 1) | 1u);
@@ -152,6 +155,11 @@ struct incidence {
     }
 
 private:
+    /// Resizes with headroom, so a list that grows a little does not allocate again.
+    static void grow(std::vector<std::uint32_t>& v, std::size_t n) {
+        if (v.capacity() < n) v.reserve(n + n / 4 + 16);
+        v.resize(n);
+    }
     std::vector<std::uint32_t> scratch_;
 };
 
