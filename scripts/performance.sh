@@ -124,9 +124,9 @@ for case in "2d_5mm 2 0.005" "2d_2.5mm 2 0.0025" "3d_10mm 3 0.01"; do
 done
 
 # --- 5. full default bending runs --------------------------------------------------------
-# Threads for the full runs: --threads $THREADS (default every CPU) when three_point_bending
+# Threads for the full runs: --threads $THREADS (default 0: automatic) when three_point_bending
 # offers the option; set THREADS_OPT to override (THREADS_OPT= passes nothing).
-threads=${THREADS:-$(nproc)}
+threads=${THREADS:-0} # 0: automatic (every CPU for a large scene)
 if [[ -z ${THREADS_OPT+x} ]]; then
     if "$bending_bin" --help 2>&1 | grep -q -- '--threads'; then
         THREADS_OPT="--threads $threads"
