@@ -186,8 +186,9 @@ def kernel_section(bench):
             r = ratio(get(fl, "items_per_second"), get(row, "items_per_second"))
             frows.append([dim_of(dim), f"{int(d) / 1000:g}", fmt_rate(get(row, "items_per_second")),
                           fmt_rate(get(fl, "items_per_second")), fmt_ratio(r)])
-    out += ["", "Bond kernel, float over double (bonds per second; the float beam has somewhat fewer bonds, since "
-            "`bond_specimen`'s touching tolerance of 1e-6 lies below float round-off):", "",
+    out += ["", "Bond kernel, float over double (bonds per second, the same bonds in both: `bond_specimen`'s "
+            "touching tolerance follows the scalar's round-off). Both compute two bonds per SSE instruction, so "
+            "float gains only where memory limits; see docs/performance-notes.md:", "",
             table(["dim", "d (mm)", "double bonds/s", "float bonds/s", "float / double"], frows), ""]
     return "\n".join(out)
 
@@ -224,7 +225,8 @@ def scene_section(bench):
     out = ["## Scene steps", "",
            "One `simulation::step` of the loaded specimen (bench/specimen.bench.cpp: `bending_step`, "
            "`compression_step`), real time. Particle-steps/s counts the tools too; bond-steps/s = bonds x steps/s. "
-           "`broken`: bonds broken during set-up and warm-up (3D at d = 5 mm: next to the tools).", "",
+           "`broken`: bonds broken during set-up and warm-up (none: the loops do the same work as in the "
+           "intact beam).", "",
            table(["test", "dim", "scalar", "contact", "d (mm)", "particles", "bonds", "1 thread particle-steps/s",
                   "1 thread bond-steps/s", "2 threads particle-steps/s", "2 threads bond-steps/s", "2 / 1 threads",
                   "broken"], body), ""]
@@ -421,7 +423,7 @@ def main():
         with open(a.peers) as f:
             peers = f.read().strip()
         # one level below this page's sections
-        peers = re.sub(r"^(#+) ", lambda m: "#" + m.group(1) + " ", peers, flags=re.M)
+        peers = re.sub(r"^(#+) ", lambda m: "##" + m.group(1) + " ", peers, flags=re.M)
         parts += ["## Side by side with Yade and LAMMPS", "", peers, ""]
     parts.append(errors_note(bench))
     text = "\n".join(p for p in parts if p is not None)
