@@ -50,6 +50,16 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
       set_tests_properties(example.${example}.${what} PROPERTIES LABELS examples)
     endforeach()
   endforeach()
+  # far above the stable step, forced: the run fails (the guard trips, or the specimen breaks
+  # before a curve could be measured): exit 3, one error line, the curve so far written
+  foreach(example three_point_bending uniaxial_compression)
+    set(curve "${CMAKE_CURRENT_BINARY_DIR}/guard_${example}.csv")
+    add_test(NAME example.${example}.unstable_run
+      COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_${example}>"
+              "-DARGS=--d,0.02,--dt,1e-4,--force-dt,--quiet,--csv,${curve}" -DEXPECT=3 "-DFILE=${curve}"
+              -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
+    set_tests_properties(example.${example}.unstable_run PROPERTIES LABELS "examples;stability")
+  endforeach()
   foreach(case "restitution|0|--e,0.5" "bad_restitution|2|--e,1.5" "unknown_option|2|--x,1")
     string(REPLACE "|" ";" parts "${case}")
     list(GET parts 0 what)

@@ -222,7 +222,8 @@ inline std::string to_json(const run::report& r) {
         .add("E_s_tool", r.e_s_tool())
         .add("points_A_B", fmt::format("{:.0f}% and {:.0f}% of P_max", 100 * res.point_a, 100 * res.point_b))
         .add("broken_bonds", r.broken)
-        .add("first_break_time", r.outcome.first_break);
+        .add("first_break_time", r.outcome.first_break)
+        .add("error", r.outcome.error);
     return j.str();
 }
 
@@ -240,6 +241,18 @@ inline int run_and_report(const options& o) {
     });
     if (bar) fmt::print(stderr, "\n");
     if (!o.str("csv").empty()) floe::io::write_curve_csv(o.str("csv"), r.specimen, r.outcome.curve);
+    // what was run is written; the run itself failed, or gave no curve to measure
+    std::string failure = r.outcome.error;
+    if (failure.empty() && !(std::isfinite(r.outcome.result.modulus) && r.outcome.result.modulus > 0.0))
+        failure = fmt::format("the load curve ({} samples, {} steps) has no rising branch to measure E_s on; "
+                              "the specimen broke at once (is the time step of {:.3g} s far above the stable "
+                              "limit of {:.3g} s?)",
+                              r.outcome.curve.size(), r.steps, r.dt, r.dt_critical);
+    if (!failure.empty()) {
+        if (o.flag("json")) fmt::print("{}\n", to_json(r));
+        fmt::print(stderr, "error: the run failed: {}\n", failure);
+        return 3;
+    }
     if (o.flag("json")) {
         fmt::print("{}\n", to_json(r));
         return 0;

@@ -363,10 +363,71 @@ public:
     }
 
     // --- running -------------------------------------------------------------------------
-    /// Advances `n` steps.
+    /// The guard: every `every` steps (default 100; 0 switches it off) the step checks that
+    /// every position, velocity and spin is finite and that no particle moved more than half
+    /// its radius, or turned more than half a radian, in one step, which no stable run does.
+    /// When one did, `step` throws `floe::simulation_error` naming the step and the particle's
+    /// stable id. One pass over the velocities per check: well under 1 % of a step at 100.
+    void set_guard(std::size_t every) noexcept { guard_every_ = every; }
+    [[nodiscard]] std::size_t guard() const noexcept { return guard_every_; }
+
+    /// Advances `n` steps. Throws `floe::simulation_error` when the guard trips (the state is
+    /// then that of the step where it tripped).
     void step(std::size_t n = 1) {
         if (!(dt_ > 0.0)) throw invalid_argument("time step is not set (call set_time_step first)");
         if (store_.empty()) throw invalid_argument("the scene is empty: add particles before stepping");
+        if (guard_every_ == 0) {
+            advance(n);
+            return;
+        }
+        while (n > 0) {
+            const std::uint64_t to_check = guard_every_ - steps_ % guard_every_;
+            const std::size_t m = std::size_t(std::min<std::uint64_t>(to_check, n));
+            advance(m);
+            n -= m;
+            if (steps_ % guard_every_ == 0) check_state();
+        }
+    }
+
+    /// The guard's test now (see `set_guard`): throws `floe::simulation_error` for a
+    /// non-finite state or a particle that moves more than half its radius (turns more than
+    /// half a radian) per step at its current velocity.
+    void check() const { check_state(); }
+
+private:
+    void check_state() const {
+        const double dt = dt_;
+        const auto r = store_.radius();
+        for (std::size_t i = 0; i < store_.size(); ++i) {
+            double v2 = 0.0, w2 = 0.0;
+            bool finite = true;
+            for (int k = 0; k < D; ++k) {
+                const double x = store_.x(k)[i], v = store_.v(k)[i];
+                finite = finite && std::isfinite(x) && std::isfinite(v);
+                v2 += v * v;
+            }
+            for (int k = 0; k < dimension::rot_dim; ++k) {
+                const double w = store_.omega(k)[i];
+                finite = finite && std::isfinite(w);
+                w2 += w * w;
+            }
+            const double half = 0.5 * double(r[i]);
+            if (finite && v2 * dt * dt <= half * half && w2 * dt * dt <= 0.25) continue;
+            const std::string what = !finite ? "has a non-finite position, velocity or spin"
+                                     : v2 * dt * dt > half * half
+                                         ? "moved " + detail::format_value(std::sqrt(v2) * dt / double(r[i])) +
+                                               " of its radius in one step"
+                                         : "turned " + detail::format_value(std::sqrt(w2) * dt) + " rad in one step";
+            throw simulation_error("step " + std::to_string(steps_) + " (t = " + detail::format_value(time_) +
+                                       " s): particle " + std::to_string(store_.ids()[i]) + " " + what +
+                                       "; the time step " + detail::format_value(dt) +
+                                       " s is likely above the stable limit, or particles started with a large "
+                                       "overlap",
+                                   steps_, store_.ids()[i]);
+        }
+    }
+
+    void advance(std::size_t n) {
         const auto h = static_cast<scalar>(dt_);
 #ifdef _OPENMP
         if (const unsigned team = threads(); team > 1) {
@@ -383,6 +444,8 @@ public:
             time_ = clock_at(steps_);
         }
     }
+
+public:
     /// Simulated time, s.
     [[nodiscard]] double time() const noexcept { return time_; }
     [[nodiscard]] std::uint64_t step_count() const noexcept { return steps_; }
@@ -436,7 +499,14 @@ private:
         }
         std::array<std::span<const scalar>, D> x;
         for (int k = 0; k < D; ++k) x[k] = store_.x(k);
-        if (nl_.update(x, store_.radius(), store_.inv_mass())) {
+        bool rebuilt = false;
+        try {
+            rebuilt = nl_.update(x, store_.radius(), store_.inv_mass());
+        } catch (const std::exception&) {
+            check_state(); // a non-finite position: name the step and the particle
+            throw;
+        }
+        if (rebuilt) {
             remap_history();
             if constexpr (has_bonds) map_bond_slots();
         }
@@ -829,6 +899,7 @@ private:
     std::size_t touching_ = 0;
     unsigned threads_ = 1;
     bool auto_threads_ = false;
+    std::size_t guard_every_ = 100;
     // per-slot and per-bond forces and the per-particle order for the threaded step
     detail::incidence contact_incidence_, bond_incidence_;
     detail::item_forces<scalar, D, dimension::rot_dim> contact_slots_, bond_slots_;

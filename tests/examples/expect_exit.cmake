@@ -1,6 +1,10 @@
 # Runs PROGRAM with ARGS (comma-separated, so ctest passes them as one word) and fails unless it exits with EXPECT and, for a non-zero
-# EXPECT, prints exactly one line on stderr that starts with "error: ".
+# EXPECT, prints exactly one line on stderr that starts with "error: ". With FILE, that file must exist
+# afterwards and not be empty (what a failed run wrote before it stopped).
 string(REPLACE "," ";" ARGS "${ARGS}")
+if(DEFINED FILE)
+  file(REMOVE "${FILE}")
+endif()
 execute_process(COMMAND "${PROGRAM}" ${ARGS}
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc STREQUAL "${EXPECT}")
@@ -11,5 +15,14 @@ if(NOT EXPECT STREQUAL "0")
   list(LENGTH newlines lines)
   if(NOT lines EQUAL 1 OR NOT err MATCHES "^error: ")
     message(FATAL_ERROR "${PROGRAM} ${ARGS}: expected one 'error: ...' line on stderr, got:\n${err}")
+  endif()
+endif()
+if(DEFINED FILE)
+  if(NOT EXISTS "${FILE}")
+    message(FATAL_ERROR "${PROGRAM} ${ARGS}: did not write ${FILE}")
+  endif()
+  file(SIZE "${FILE}" size)
+  if(size EQUAL 0)
+    message(FATAL_ERROR "${PROGRAM} ${ARGS}: wrote an empty ${FILE}")
   endif()
 endif()

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -32,6 +33,23 @@ public:
 private:
     double requested_;
     double limit_;
+};
+
+/// The run went wrong: the state became non-finite or a particle moved implausibly far in one
+/// step (the time step above the stable limit, or particles placed with a large overlap). Thrown
+/// by the step's guard (`simulation::set_guard`), which names the step and the particle.
+class simulation_error : public std::runtime_error {
+public:
+    simulation_error(const std::string& what, std::uint64_t step, std::uint32_t particle)
+        : std::runtime_error(what), step_(step), particle_(particle) {}
+    /// The step after which the guard tripped.
+    [[nodiscard]] std::uint64_t step() const noexcept { return step_; }
+    /// Stable id of the first offending particle.
+    [[nodiscard]] std::uint32_t particle() const noexcept { return particle_; }
+
+private:
+    std::uint64_t step_;
+    std::uint32_t particle_;
 };
 
 namespace detail {

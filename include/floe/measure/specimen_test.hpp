@@ -9,12 +9,14 @@
 /// at `max_time`.
 #pragma once
 
+#include <floe/core/error.hpp>
 #include <floe/measure/gauge.hpp>
 #include <floe/measure/load_curve.hpp>
 #include <floe/scene/specimen.hpp>
 
 #include <cmath>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace floe::measure {
@@ -32,10 +34,13 @@ struct test_outcome {
     double gauge_length = 0.0;
     bool failed = false;        ///< the stop criterion was met (not max_time)
     double first_break = -1.0;  ///< time of the first broken bond, s (-1: none)
+    std::string error;          ///< why the run stopped early (the step's guard tripped); empty if it did not
 };
 
 /// Runs `sim` (already built with `spec` and its time step set) and returns the curve and its
-/// analysis. `progress(time, load)` is called after every sample.
+/// analysis. `progress(time, load)` is called after every sample. When the step's guard trips
+/// (`floe::simulation_error`), the run stops there and `error` says why; the curve and its
+/// analysis cover what was run.
 template <class Sim, class Progress>
 test_outcome run_specimen_test(Sim& sim, const scene::specimen& spec, const test_options& opt, Progress&& progress) {
     floe::detail::require_positive("sample interval", opt.sample_interval);
@@ -51,7 +56,13 @@ test_outcome run_specimen_test(Sim& sim, const scene::specimen& spec, const test
     double p_max = 0.0;
     const double speed = spec.spec.speed;
     while (sim.time() - t0 < opt.max_time) {
-        sim.step(every);
+        try {
+            sim.step(every);
+            if (sim.guard() != 0) sim.check(); // at every sample too: a short run must not slip through
+        } catch (const simulation_error& e) { // keep the curve so far; the caller reports it
+            out.error = e.what();
+            break;
+        }
         const double load = group_force(p, spec.loaded, 1);
         const std::size_t broken = sim.breaks().size();
         out.curve.push_back({sim.time(), speed * (sim.time() - t0), gauge.reading(p), load, broken});
