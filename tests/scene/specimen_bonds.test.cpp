@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // bond_specimen in float and in double: the touching tolerance must stay above the round-off of
 // float positions, or pairs far from the origin fall out of the lattice.
+#include "../support/test_support.hpp"
+
 #include <floe/floe.hpp>
 #include <floe/scene/specimen.hpp>
 
@@ -30,17 +32,7 @@ std::size_t touching_pairs(const std::vector<floe::scene::site>& s, double d) {
     return n;
 }
 
-floe::scene::specimen_spec spec_for(floe::scene::test_kind kind, double d) {
-    floe::scene::specimen_spec spec;
-    spec.kind = kind;
-    spec.d = d;
-    if (kind == floe::scene::test_kind::compression) {
-        spec.length = 0.25;
-        spec.height = 0.1;
-        spec.thickness = 0.1;
-    }
-    return spec;
-}
+using floe_test::specimen_of;
 
 /// Builds and bonds the specimen with scalar S; returns the bond count and the specimen.
 template <class S, int D>
@@ -67,7 +59,7 @@ TEST_SUITE("scene") {
             for (double d : {0.01, 0.0025}) {
                 CAPTURE(int(kind));
                 CAPTURE(d);
-                const auto spec = spec_for(kind, d);
+                const auto spec = specimen_of(kind, d);
                 const auto [nd, sp] = bonded<double, 2>(spec);
                 const auto [nf, spf] = bonded<float, 2>(spec);
                 CHECK(nf == nd);
@@ -87,7 +79,7 @@ TEST_SUITE("scene") {
             for (auto kind : {test_kind::bending, test_kind::compression}) {
                 CAPTURE(int(kind));
                 CAPTURE(int(st));
-                auto spec = spec_for(kind, 0.01);
+                auto spec = specimen_of(kind, 0.01);
                 spec.packing = st;
                 const auto [nd, sp] = bonded<double, 3>(spec);
                 const auto [nf, spf] = bonded<float, 3>(spec);
@@ -127,7 +119,7 @@ TEST_CASE("specimen bonds: bond_touching finds the same pairs in float and doubl
         CAPTURE(d);
         CHECK(flt == dbl);
         // the specimen's lattice bonds plus the few tool contacts (each tool touches the beam)
-        const std::size_t lattice = bonded<double, 2>(spec_for(floe::scene::test_kind::bending, d)).first;
+        const std::size_t lattice = bonded<double, 2>(specimen_of(floe::scene::test_kind::bending, d)).first;
         CHECK(dbl > lattice);
         CHECK(dbl <= lattice + 10);
     }

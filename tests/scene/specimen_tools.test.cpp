@@ -2,6 +2,8 @@
 // Tools and plates of the specimen tests start touching the specimen with zero overlap against
 // every specimen particle, in 2D and in both 3D packings: a tool pressed into a neighbouring
 // layer breaks bonds in the first steps, a gap delays the load.
+#include "../support/test_support.hpp"
+
 #include <floe/floe.hpp>
 #include <floe/scene/specimen.hpp>
 
@@ -44,18 +46,7 @@ void check_tools(const Sim& sim, const floe::scene::specimen& sp) {
     CHECK(worst_gap <= 1e-6 * d);
 }
 
-floe::scene::specimen_spec spec_for(floe::scene::test_kind kind, double d, floe::scene::stacking st) {
-    floe::scene::specimen_spec spec;
-    spec.kind = kind;
-    spec.d = d;
-    spec.packing = st;
-    if (kind == floe::scene::test_kind::compression) {
-        spec.length = 0.25;
-        spec.height = 0.1;
-        spec.thickness = 0.1;
-    }
-    return spec;
-}
+using floe_test::specimen_of;
 
 } // namespace
 
@@ -66,7 +57,7 @@ TEST_SUITE("scene") {
             for (double d : {0.02, 0.01, 0.005}) {
                 CAPTURE(int(kind));
                 CAPTURE(d);
-                const auto spec = spec_for(kind, d, floe::scene::stacking::hcp);
+                const auto spec = specimen_of(kind, d, floe::scene::stacking::hcp);
                 floe::simulation<model> sim{floe::disk2d<double>{spec.thickness}};
                 sim.add_material({});
                 const auto sp = floe::scene::build_specimen(sim, spec);
@@ -82,7 +73,7 @@ TEST_SUITE("scene") {
                     CAPTURE(int(st));
                     CAPTURE(int(kind));
                     CAPTURE(d);
-                    const auto spec = spec_for(kind, d, st);
+                    const auto spec = specimen_of(kind, d, st);
                     floe::simulation<model> sim{floe::sphere3d<double>{}};
                     sim.add_material({});
                     const auto sp = floe::scene::build_specimen(sim, spec);

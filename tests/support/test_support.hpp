@@ -85,4 +85,20 @@ floe::particle_id add_pressed_particle(Sim& sim, double r, double delta0, double
     return sim.add_particle(p);
 }
 
+/// The paper's specimen of the given kind (its default beam, or the 0.25 x 0.1 x 0.1 m
+/// compression block) at particle diameter d.
+[[nodiscard]] inline floe::scene::specimen_spec specimen_of(floe::scene::test_kind kind, double d,
+                                                           floe::scene::stacking packing = floe::scene::stacking::hcp) {
+    floe::scene::specimen_spec spec;
+    spec.kind = kind;
+    spec.d = d;
+    spec.packing = packing;
+    if (kind == floe::scene::test_kind::compression) {
+        spec.length = 0.25;
+        spec.height = 0.1;
+        spec.thickness = 0.1;
+    }
+    return spec;
+}
+
 } // namespace floe_test
