@@ -244,23 +244,29 @@ public:
     void sort_particles() {
         const std::size_t n = store_.size();
         if (n < 2) return;
-        // the springs of touching pairs, by stable ids
+        // the springs of touching pairs, by stable ids (a < b); a spring is the second
+        // particle's displacement relative to the first, so it changes sign with the order
         struct spring {
             particle_id a, b;
             std::array<scalar, D> xi;
         };
+        const auto before = [](const spring& x, const spring& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; };
         std::vector<spring> springs;
         const auto ids = store_.ids();
+        (void)before, (void)ids; // without contacts there are no springs
         if constexpr (has_contacts) {
             const auto off = nl_.offsets();
             const auto nb = nl_.partners();
             for (std::size_t i = 0; i + 1 < off.size() && i < n; ++i)
                 for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+                    const particle_id a = ids[i], b = ids[nb[k]];
+                    const scalar sign = a < b ? scalar(1) : scalar(-1);
                     std::array<scalar, D> v;
                     bool any = false;
-                    for (int c = 0; c < D; ++c) any |= (v[std::size_t(c)] = xi_[c][k]) != scalar(0);
-                    if (any) springs.push_back({ids[i], ids[nb[k]], v});
+                    for (int c = 0; c < D; ++c) any |= (v[std::size_t(c)] = sign * xi_[c][k]) != scalar(0);
+                    if (any) springs.push_back({std::min(a, b), std::max(a, b), v});
                 }
+            std::sort(springs.begin(), springs.end(), before);
         }
         // Morton keys of the cells
         vector lo, hi;
@@ -292,29 +298,16 @@ public:
         nl_.invalidate();
         if constexpr (has_contacts) {
             prepare_neighbors(); // rebuilds the list (its carried springs are replaced below)
-            std::sort(springs.begin(), springs.end(),
-                      [](const spring& x, const spring& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
             const auto off = nl_.offsets();
             const auto nb = nl_.partners();
             const auto new_ids = store_.ids();
             for (std::size_t i = 0; i + 1 < off.size() && i < n; ++i)
                 for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
-                    // the spring is j's displacement relative to i: it changes sign with the order
-                    particle_id a = new_ids[i], b = new_ids[nb[k]];
-                    scalar sign = scalar(1);
-                    auto it = std::lower_bound(springs.begin(), springs.end(), spring{a, b, {}},
-                                               [](const spring& x, const spring& y) {
-                                                   return x.a != y.a ? x.a < y.a : x.b < y.b;
-                                               });
-                    if (it == springs.end() || it->a != a || it->b != b) {
-                        std::swap(a, b);
-                        sign = scalar(-1);
-                        it = std::lower_bound(springs.begin(), springs.end(), spring{a, b, {}},
-                                              [](const spring& x, const spring& y) {
-                                                  return x.a != y.a ? x.a < y.a : x.b < y.b;
-                                              });
-                    }
-                    const bool found = it != springs.end() && it->a == a && it->b == b;
+                    const particle_id a = new_ids[i], b = new_ids[nb[k]];
+                    const scalar sign = a < b ? scalar(1) : scalar(-1);
+                    const spring key{std::min(a, b), std::max(a, b), {}};
+                    const auto it = std::lower_bound(springs.begin(), springs.end(), key, before);
+                    const bool found = it != springs.end() && it->a == key.a && it->b == key.b;
                     for (int c = 0; c < D; ++c) xi_[c][k] = found ? sign * it->xi[std::size_t(c)] : scalar(0);
                 }
         }

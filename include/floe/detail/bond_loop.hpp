@@ -129,6 +129,25 @@ inline void report_break(bond_store<S, D>& bs, std::size_t b, const Stress& st, 
     on_break(b, rs >= rt ? bond::break_mode::tension : bond::break_mode::shear, st.sigma, st.tau);
 }
 
+/// The two bonds of one lane pair of a chunk's loop: b = c0 + e and b + 1 (the last odd bond of
+/// a chunk runs in both lanes; lane 1 is then dropped), their particles, which are intact, and
+/// `own(a)`: the pair's entries of a per-bond array.
+template <class P>
+struct bond_lanes {
+    std::size_t b, i0, j0, i1, j1;
+    bool two, on0, on1;
+    bond_lanes(std::size_t c0, std::size_t e, std::size_t m, const std::uint8_t* alive, const std::uint32_t* bi,
+               const std::uint32_t* bj) noexcept
+        : b(c0 + e), two(e + 1 < m) {
+        const std::size_t b1 = two ? b + 1 : b;
+        i0 = bi[b], j0 = bj[b], i1 = bi[b1], j1 = bj[b1];
+        on0 = alive[b] != 0;
+        on1 = two && alive[b + 1] != 0;
+    }
+    [[nodiscard]] bool idle() const noexcept { return !on0 && !on1; }
+    [[nodiscard]] P own(const typename P::scalar* a) const noexcept { return two ? P::load(a + b) : P(a[b]); }
+};
+
 /// The 2D loop, two bonds per iteration in the lanes of a `pack2` (lane l is bond b + l). Forces
 /// are added lane 0 first, so the sums come out as a one-bond loop would give them.
 template <class Dim, class Law, class Sink, class OnBreak>
@@ -181,16 +200,12 @@ void bond_forces_2d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 2>&
             (dist2 * q).store(s_ + e); // |d| / (r_i + r_j)
         }
         for (std::size_t e = 0; e < m; e += 2) {
-            // a last odd bond runs in both lanes; lane 1 is then dropped
-            const std::size_t b = c0 + e;
-            const bool two = e + 1 < m;
-            const bool on0 = alive[b] != 0, on1 = two && alive[b + 1] != 0;
-            if (!on0 && !on1) continue;
-            const std::size_t b1 = two ? b + 1 : b;
-            const std::size_t i0 = bi[b], j0 = bj[b], i1 = bi[b1], j1 = bj[b1];
+            const bond_lanes<P> lanes(c0, e, m, alive, bi, bj);
+            if (lanes.idle()) continue;
+            const auto [b, i0, j0, i1, j1, two, on0, on1] = lanes;
+            const auto own = [&](const S* a) { return lanes.own(a); };
             const auto at_i = [&](const S* a) { return P::gather(a, i0, i1); };
             const auto at_j = [&](const S* a) { return P::gather(a, j0, j1); };
-            const auto own = [&](const S* a) { return two ? P::load(a + b) : P(a[b]); };
 
             const P nx = P::load(nx_ + e), ny = P::load(ny_ + e), s = P::load(s_ + e);
             const P ai = at_i(rad) * s, aj = at_j(rad) * s;
@@ -306,13 +321,10 @@ void bond_forces_3d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 3>&
             (dist2 * q).store(s_ + e); // |d| / (r_i + r_j)
         }
         for (std::size_t e = 0; e < m; e += 2) {
-            const std::size_t b = c0 + e;
-            const bool two = e + 1 < m;
-            const bool on0 = alive[b] != 0, on1 = two && alive[b + 1] != 0;
-            if (!on0 && !on1) continue;
-            const std::size_t b1 = two ? b + 1 : b;
-            const std::size_t i0 = bi[b], j0 = bj[b], i1 = bi[b1], j1 = bj[b1];
-            const auto own = [&](const S* a) { return two ? P::load(a + b) : P(a[b]); };
+            const bond_lanes<P> lanes(c0, e, m, alive, bi, bj);
+            if (lanes.idle()) continue;
+            const auto [b, i0, j0, i1, j1, two, on0, on1] = lanes;
+            const auto own = [&](const S* a) { return lanes.own(a); };
             const P s = P::load(s_ + e);
             const P ai = P::gather(rad, i0, i1) * s, aj = P::gather(rad, j0, j1) * s;
             V3 n, wi, wj, u, dw, dv;
@@ -388,13 +400,10 @@ void bond_forces_3d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 3>&
             }
         }
         for (std::size_t e = 0; e < m; e += 2) {
-            const std::size_t b = c0 + e;
-            const bool two = e + 1 < m;
-            const bool on0 = alive[b] != 0, on1 = two && alive[b + 1] != 0;
-            if (!on0 && !on1) continue;
-            const std::size_t b1 = two ? b + 1 : b;
-            const std::size_t i0 = bi[b], j0 = bj[b], i1 = bi[b1], j1 = bj[b1];
-            const auto own = [&](const S* a) { return two ? P::load(a + b) : P(a[b]); };
+            const bond_lanes<P> lanes(c0, e, m, alive, bi, bj);
+            if (lanes.idle()) continue;
+            const auto [b, i0, j0, i1, j1, two, on0, on1] = lanes;
+            const auto own = [&](const S* a) { return lanes.own(a); };
             const P s = P::load(s_ + e);
             const P ai = P::gather(rad, i0, i1) * s, aj = P::gather(rad, j0, j1) * s;
             const P fnb = own(fn);
