@@ -12,7 +12,7 @@
 /// `key=value` pairs: the median and the fastest batch per step, and from the median the bond-
 /// and particle-steps per second. Single thread (compiled without OpenMP).
 ///
-///   step_driver [--dim 2|3] [--d metres] [--warm N] [--batches N] [--steps N]
+///   step_driver [--dim 2|3] [--d metres] [--warm N] [--batches N] [--steps N] [--threads N] [--guard N]
 #include <floe/floe.hpp>
 #include <floe/scene/specimen.hpp>
 
@@ -32,6 +32,8 @@ struct options {
     int warm = 200;
     int batches = 20;
     int steps = 50;
+    unsigned threads = 1; ///< headers without threads ignore it
+    long guard = -1;      ///< steps between guard checks; -1: the library's default
 };
 
 template <class Dim>
@@ -57,6 +59,9 @@ int run(Dim dim, const options& o) {
     const auto sp = floe::scene::build_specimen(sim, spec);
     const std::size_t bonds = floe::scene::bond_specimen(sim, sp);
     sim.set_time_step(std::min(2e-6, 0.5 * sim.critical_time_step()));
+    if constexpr (requires { sim.set_threads(1u); }) sim.set_threads(o.threads);
+    if constexpr (requires { sim.set_guard(std::size_t(1)); })
+        if (o.guard >= 0) sim.set_guard(static_cast<std::size_t>(o.guard));
     sim.step(static_cast<std::size_t>(o.warm));
 
     std::vector<double> per_step;
@@ -88,13 +93,15 @@ int main(int argc, char** argv) {
         else if (std::strcmp(key, "--warm") == 0) o.warm = std::atoi(value);
         else if (std::strcmp(key, "--batches") == 0) o.batches = std::atoi(value);
         else if (std::strcmp(key, "--steps") == 0) o.steps = std::atoi(value);
+        else if (std::strcmp(key, "--threads") == 0) o.threads = unsigned(std::atoi(value));
+        else if (std::strcmp(key, "--guard") == 0) o.guard = std::atol(value);
         else {
             std::fprintf(stderr, "unknown option %s\n", key);
             return 2;
         }
     }
     if (argc % 2 == 0 || o.batches < 1 || o.steps < 1 || o.warm < 0 || !(o.d > 0.0)) {
-        std::fprintf(stderr, "usage: step_driver [--dim 2|3] [--d metres] [--warm N] [--batches N] [--steps N]\n");
+        std::fprintf(stderr, "usage: step_driver [--dim 2|3] [--d metres] [--warm N] [--batches N] [--steps N] [--threads N] [--guard N]\n");
         return 2;
     }
     if (o.dim == 2) return run(floe::disk2d<double>{0.07}, o);
