@@ -122,7 +122,9 @@ std::size_t build_test(Sim& sim, kind k, double d) {
     spec.tool_material = spec.material;
     const auto sp = floe::scene::build_specimen(sim, spec);
     const std::size_t bonds = floe::scene::bond_specimen(sim, sp);
-    sim.set_time_step(std::min(2e-6, 0.5 * sim.critical_time_step()));
+    // forced: float cannot resolve the pin's slow step (simulation::check_resolution); the
+    // benchmark times the kernels, not the physics
+    sim.set_time_step(std::min(2e-6, 0.5 * sim.critical_time_step()), floe::time_step_check::force);
     return bonds;
 }
 

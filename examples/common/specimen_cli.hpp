@@ -64,6 +64,7 @@ public:
             {"dim", {"2", "2: disks of thickness b; 3: close-packed spheres filling b"}},
             {"packing", {"hcp", "3D stacking of the layers: hcp or fcc"}},
             {"contact-bonded", {"1", "contacts act between bonded particles too (0/1)"}},
+            {"local-damping", {"0", "Cundall local damping alpha in [0, 1) (0: off)"}},
             {"length", {bend ? "0.7" : "0.25", bend ? "beam length L, m" : "specimen height, m"}},
             {"height", {bend ? "0.07" : "0.1", bend ? "nominal beam height h, m" : "specimen width h, m"}},
             {"thickness", {bend ? "0.07" : "0.1", "thickness b, m"}},
@@ -164,6 +165,8 @@ inline run::params to_params(const options& o) {
     p.force_dt = o.flag("force-dt");
     p.speed = o.num("speed");
     p.contact_bonded = o.flag("contact-bonded");
+    p.local_damping = o.num("local-damping", false, true);
+    if (p.local_damping >= 1.0) throw usage_error("--local-damping must be below 1");
     p.length = o.num("length");
     p.height = o.num("height");
     p.thickness = o.num("thickness");
@@ -179,6 +182,24 @@ inline run::params to_params(const options& o) {
     if (from != "gauge" && from != "tool") throw usage_error("--modulus-from must be 'gauge' or 'tool'");
     p.test.modulus_from = from == "gauge" ? floe::measure::deformation::gauge : floe::measure::deformation::tool;
     return p;
+}
+
+/// The energy ledger at the end of a run, J (floe/core/energy.hpp).
+inline floe::io::json_object energy_json(const floe::energy_balance& e) {
+    floe::io::json_object j;
+    j.add("start", e.start)
+        .add("work_in", e.work_in)
+        .add("kinetic", e.kinetic)
+        .add("bond_strain", e.bond_strain)
+        .add("contact_elastic", e.contact_elastic)
+        .add("gravity_potential", e.gravity_potential)
+        .add("damping", e.damping)
+        .add("friction", e.friction)
+        .add("breakage", e.breakage)
+        .add("local_damping", e.local_damping)
+        .add("residual", e.residual())
+        .add("relative_residual", e.relative_residual());
+    return j;
 }
 
 /// The JSON summary of a run (DESIGN section 8).
@@ -223,6 +244,8 @@ inline std::string to_json(const run::report& r) {
         .add("points_A_B", fmt::format("{:.0f}% and {:.0f}% of P_max", 100 * res.point_a, 100 * res.point_b))
         .add("broken_bonds", r.broken)
         .add("first_break_time", r.outcome.first_break)
+        .add("local_damping", r.in.local_damping)
+        .raw("energy", energy_json(r.energy).str())
         .add("error", r.outcome.error);
     return j.str();
 }
@@ -273,6 +296,11 @@ inline int run_and_report(const options& o) {
                100 * res.point_b, gauge ? "tool travel" : "specimen gauge", r.other.modulus / 1e9);
     fmt::print("broken bonds: {}, first at t = {:.4f} s{}\n", r.broken, r.outcome.first_break,
                r.outcome.failed ? "" : " (no failure before --max-time)");
+    const auto& e = r.energy;
+    fmt::print("energy: work in {:.4g} J = stored {:.4g} (kinetic {:.3g}, bonds {:.3g}, contacts {:.3g}) + dissipated "
+               "{:.4g} (damping {:.3g}, friction {:.3g}, broken bonds {:.3g}, local {:.3g}); balance off by {:.2f}%\n",
+               e.work_in, e.stored() - e.start, e.kinetic, e.bond_strain, e.contact_elastic, e.dissipated(), e.damping,
+               e.friction, e.breakage, e.local_damping, 100 * e.relative_residual());
     return 0;
 }
 

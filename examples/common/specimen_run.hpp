@@ -36,6 +36,7 @@ struct params {
     double span = 0.5, tool_radius = 0.01;
     floe::measure::test_options test;
     unsigned threads = 1; ///< for the step; 0: every thread OpenMP offers
+    double local_damping = 0.0; ///< Cundall's alpha, 0: off
 
     /// The paper's specimen dimensions for the test kind where not set.
     void fill_geometry() {
@@ -59,6 +60,7 @@ struct report {
     floe::measure::test_result other; ///< E_s from the other deformation measure
     std::size_t broken = 0;
     unsigned threads = 1;
+    floe::energy_balance energy; ///< at the end of the run
 
     [[nodiscard]] double e_s_gauge() const {
         return in.test.modulus_from == floe::measure::deformation::gauge ? outcome.result.modulus : other.modulus;
@@ -68,9 +70,12 @@ struct report {
     }
 };
 
-template <class Dim, class Progress>
+/// The run with the dimension's scalar and the integrator `Integ` chosen at compile time (the
+/// examples use double and velocity Verlet; `trade_study` the others too). The energy ledger
+/// is on: its cost is within the noise of a run (docs/performance-notes.md).
+template <class Integ = floe::integrate::velocity_verlet, class Dim, class Progress>
 report run_with(params in, Dim dim, Progress&& progress) {
-    using model = floe::model<Dim, floe::contact::hertz, floe::bond::parallel_bond, floe::integrate::velocity_verlet>;
+    using model = floe::model<Dim, floe::contact::hertz, floe::bond::parallel_bond, Integ, floe::track_energy>;
     using S = typename Dim::scalar;
     in.fill_geometry();
     const double e_particle = in.e_particle > 0 ? in.e_particle : in.e_b;
@@ -118,6 +123,7 @@ report run_with(params in, Dim dim, Progress&& progress) {
     sim.set_time_step(r.dt, in.force_dt ? floe::time_step_check::force : floe::time_step_check::enforce);
     sim.set_threads(in.threads);
     r.threads = sim.threads();
+    sim.set_local_damping(in.local_damping);
 
     const auto start = std::chrono::steady_clock::now();
     r.outcome = floe::measure::run_specimen_test(sim, r.specimen, in.test,
@@ -126,6 +132,7 @@ report run_with(params in, Dim dim, Progress&& progress) {
     r.steps = sim.step_count();
     r.simulated = sim.time();
     r.broken = sim.breaks().size();
+    r.energy = sim.energy();
     const auto other_measure = in.test.modulus_from == floe::measure::deformation::gauge
                                    ? floe::measure::deformation::tool
                                    : floe::measure::deformation::gauge;

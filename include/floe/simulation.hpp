@@ -12,6 +12,7 @@
 #pragma once
 
 #include <floe/bond/break_record.hpp>
+#include <floe/core/energy.hpp>
 #include <floe/core/error.hpp>
 #include <floe/core/material.hpp>
 #include <floe/core/model.hpp>
@@ -59,6 +60,8 @@ public:
     static constexpr int D = dimension::dim;
     static constexpr bool has_contacts = contact_law::enabled;
     static constexpr bool has_bonds = bond_law::enabled;
+    /// Whether the model keeps the energy ledger (`floe::track_energy`).
+    static constexpr bool tracks_energy = Model::energy_tracking::enabled;
 
     explicit simulation(dimension dim, contact_law contact = {}, bond_law bond = {})
         : store_(dim), contact_(contact), bond_(bond) {}
@@ -172,8 +175,16 @@ public:
     {
         double e = 0.0;
         const auto alive = bonds_.alive();
-        for (std::size_t b = 0; b < bonds_.size(); ++b) {
-            if (!alive[b]) continue;
+        for (std::size_t b = 0; b < bonds_.size(); ++b)
+            if (alive[b]) e += bond_energy(b);
+        return e;
+    }
+    /// Strain energy of bond b from its stored forces and moments, J.
+    [[nodiscard]] double bond_energy(std::size_t b) const
+        requires(has_bonds)
+    {
+        double e = 0.0;
+        {
             const double fn = bonds_.normal_force()[b];
             double ft2 = 0.0, m2 = 0.0, mtw = 0.0;
             for (int k = 0; k < bond_store_type::T; ++k) ft2 += double(bonds_.shear_force(k)[b]) * bonds_.shear_force(k)[b];
@@ -207,9 +218,11 @@ public:
         return rows_.critical_step();
     }
     /// Sets the time step, s. Throws `floe::invalid_argument` unless finite and positive, and
-    /// `floe::unstable_time_step` when above `critical_time_step()` unless `check` is `force`.
+    /// unless `check` is `force`: `floe::unstable_time_step` when above `critical_time_step()`,
+    /// `floe::invalid_argument` when the scalar cannot resolve the motion (`check_resolution`).
     void set_time_step(double dt, time_step_check check = time_step_check::enforce) {
         detail::require_positive("time step", dt);
+        if (check == time_step_check::enforce) check_resolution(dt);
         if (check == time_step_check::enforce) {
             const double limit = critical_time_step();
             if (dt > limit)
@@ -227,9 +240,54 @@ public:
         const double limit = critical_time_step();
         if (!std::isfinite(limit))
             throw invalid_argument("the scene has no interaction to derive a time step from; give it in seconds");
+        check_resolution(fraction * limit);
         rebase_clock();
         dt_ = fraction * limit;
         return dt_;
+    }
+
+    /// Throws `floe::invalid_argument` when the scalar cannot resolve the scene at time step
+    /// dt (float far from the origin, or a slow drive): where neighbouring coordinates at the
+    /// scene's largest |x| lie more than 1e-3 of the smallest radius apart (overlaps and bond
+    /// stretches would be a few spacings), or where a driven particle's step |v_k| dt is less
+    /// than 100 spacings at its position (each step rounds its motion by up to half a spacing,
+    /// so the drive would run more than 0.5 % off its speed, or stand still). Called by
+    /// `set_time_step` (unless forced); double passes both tests in any scene of a sane size.
+    void check_resolution(double dt) const {
+        if (store_.empty()) return;
+        const auto spacing = [](scalar x) {
+            const scalar a = std::abs(x);
+            return double(std::nextafter(a, std::numeric_limits<scalar>::infinity()) - a);
+        };
+        scalar far = 0;
+        for (int k = 0; k < D; ++k)
+            for (scalar x : store_.x(k)) far = std::max(far, std::abs(x));
+        const double r_min = double(store_.min_radius());
+        if (spacing(far) > 1e-3 * r_min)
+            throw invalid_argument("coordinates near " + detail::format_value(double(far)) + " m are " +
+                                   detail::format_value(spacing(far)) + " m apart in this scalar, more than 1e-3 of " +
+                                   "the smallest radius (" + detail::format_value(r_min) +
+                                   " m): move the scene to the origin or use double");
+        // the components that carry the drive: a driven particle that barely moves (the
+        // centre of an imposed strain, a round-off residue of a direction) is not the drive
+        const auto motions = store_.motions();
+        double fastest = 0.0;
+        for (std::size_t i = 0; i < store_.size(); ++i)
+            if (motions[i] == motion::driven)
+                for (int k = 0; k < D; ++k) fastest = std::max(fastest, std::abs(double(store_.v(k)[i])) * dt);
+        for (std::size_t i = 0; i < store_.size(); ++i) {
+            if (motions[i] != motion::driven) continue;
+            for (int k = 0; k < D; ++k) {
+                const double step = std::abs(double(store_.v(k)[i])) * dt;
+                const double gap = spacing(store_.x(k)[i]);
+                if (step > 1e-3 * fastest && step < 100.0 * gap)
+                    throw invalid_argument(
+                        "driven particle " + std::to_string(store_.ids()[i]) + " moves " + detail::format_value(step) +
+                        " m a step, under 100 coordinate spacings of this scalar at its position (" +
+                        detail::format_value(gap) + " m): round-off would distort the drive; use double, a " +
+                        "faster drive or a larger time step");
+            }
+        }
     }
     [[nodiscard]] double time_step() const noexcept { return dt_; }
 
@@ -364,11 +422,42 @@ public:
     void set_guard(std::size_t every) noexcept { guard_every_ = every; }
     [[nodiscard]] std::size_t guard() const noexcept { return guard_every_; }
 
+    /// Cundall's local (non-viscous) damping, as PFC and Yade's NewtonIntegrator: each force
+    /// and torque component on a free particle becomes F - alpha |F| sign(v) at the velocity
+    /// the force is evaluated with. It takes energy out of every motion, bounded by the forces,
+    /// so quasi-static loading reaches equilibrium sooner; it is not a physical dissipation.
+    /// alpha in [0, 1); 0 (the default) switches it off.
+    void set_local_damping(double alpha) {
+        detail::require_in_range("local damping", alpha, 0.0, 0.999999);
+        local_damping_ = alpha;
+        refresh();
+    }
+    [[nodiscard]] double local_damping() const noexcept { return local_damping_; }
+
+    /// The energy ledger now (core/energy.hpp): stored energies from the state, work and
+    /// dissipation tallied since the ledger started (the first step, or `reset_energy`).
+    [[nodiscard]] energy_balance energy()
+        requires(tracks_energy)
+    {
+        energy_balance e = ledger_;
+        stored_energy(e);
+        if (!ledger_started_) e.start = e.stored();
+        return e;
+    }
+    /// Restarts the ledger at the current state: work and dissipation from zero.
+    void reset_energy()
+        requires(tracks_energy)
+    {
+        ledger_started_ = false;
+    }
+
     /// Advances `n` steps. Throws `floe::simulation_error` when the guard trips (the state is
     /// then that of the step where it tripped).
     void step(std::size_t n = 1) {
         if (!(dt_ > 0.0)) throw invalid_argument("time step is not set (call set_time_step first)");
         if (store_.empty()) throw invalid_argument("the scene is empty: add particles before stepping");
+        if constexpr (tracks_energy)
+            if (!ledger_started_) start_ledger();
         if (guard_every_ == 0) {
             advance(n);
             return;
@@ -535,15 +624,26 @@ private:
 
     void compute_forces(scalar h) {
         store_.clear_forces();
+        if constexpr (tracks_energy) parts_.resize(std::max<std::size_t>(parts_.size(), 1));
         if constexpr (has_contacts) {
             prepare_neighbors();
-            touching_ = detail::contact_forces(store_, contact_, nl_, xi_, std::span(moduli_),
-                                               store_.materials().size(), h, std::span<const std::uint8_t>(skip_));
+            detail::scatter_sink<dimension, tracks_energy> sink(store_);
+            touching_ = detail::contact_forces_rows(store_, contact_, nl_, xi_,
+                                                    std::span<const pair_moduli<scalar>>(moduli_),
+                                                    store_.materials().size(), h,
+                                                    std::span<const std::uint8_t>(skip_), 0, store_.size(), sink);
+            if constexpr (tracks_energy) {
+                parts_[0].damping += sink.damping;
+                parts_[0].friction += sink.friction;
+            }
         }
         if constexpr (has_bonds) {
-            detail::bond_forces(store_, bonds_, bond_, h, [&](std::size_t b, bond::break_mode mode, scalar sigma, scalar tau) {
+            detail::scatter_sink<dimension, tracks_energy> sink(store_);
+            auto on_break = [&](std::size_t b, bond::break_mode mode, scalar sigma, scalar tau) {
                 record_break(b, mode, sigma, tau);
-            });
+                bonds_.break_bond(b);
+            };
+            detail::bond_forces_range(store_, bonds_, bond_, h, 0, bonds_.size(), sink, on_break);
         }
         if (has_gravity_) {
             const auto im = store_.inv_mass();
@@ -555,7 +655,128 @@ private:
                     if (im[i] > scalar(0)) f[i] += m[i] * g;
             }
         }
+        if constexpr (tracks_energy) {
+            finish_forces(0, store_.size(), h, &parts_[0]);
+            account(double(h));
+        } else {
+            finish_forces(0, store_.size(), h, nullptr);
+        }
         forces_valid_ = true;
+    }
+
+    // --- local damping and the energy ledger -------------------------------------------
+    /// What one thread tallies between two `account` calls.
+    struct ledger_part {
+        double damping = 0.0, friction = 0.0, local = 0.0, power_in = 0.0;
+    };
+
+    /// After the forces of [lo, hi) are summed: local damping, and (ledger on, `part` given)
+    /// the power of the driven particles and the local damping's dissipation over h.
+    void finish_forces(std::size_t lo, std::size_t hi, scalar h, ledger_part* part) noexcept {
+        const auto im = store_.inv_mass();
+        if (local_damping_ > 0.0) {
+            const auto alpha = static_cast<scalar>(local_damping_);
+            double lost = 0.0;
+            const auto damp = [&](scalar& f, scalar v) {
+                const scalar fa = std::abs(f);
+                const scalar sv = v > scalar(0) ? scalar(1) : v < scalar(0) ? scalar(-1) : scalar(0);
+                f -= alpha * fa * sv;
+                if constexpr (tracks_energy) lost += double(alpha * fa * std::abs(v));
+            };
+            for (int c = 0; c < D; ++c) {
+                auto f = store_.f(c);
+                const auto v = store_.v(c);
+                for (std::size_t i = lo; i < hi; ++i)
+                    if (im[i] > scalar(0)) damp(f[i], v[i]);
+            }
+            const auto ii = store_.inv_inertia();
+            for (int c = 0; c < dimension::rot_dim; ++c) {
+                auto t = store_.torque(c);
+                const auto w = store_.omega(c);
+                for (std::size_t i = lo; i < hi; ++i)
+                    if (ii[i] > scalar(0)) damp(t[i], w[i]);
+            }
+            if (part) part->local += lost * double(h);
+        }
+        if constexpr (tracks_energy)
+            if (part) part->power_in += driven_power(lo, hi);
+    }
+
+    /// Power the driven particles of [lo, hi) put into the scene, W: minus that of the forces
+    /// and torques the scene puts on them.
+    [[nodiscard]] double driven_power(std::size_t lo, std::size_t hi) const noexcept {
+        const auto im = store_.inv_mass();
+        double power = 0.0;
+        for (std::size_t i = lo; i < hi; ++i) {
+            if (im[i] > scalar(0)) continue;
+            for (int c = 0; c < D; ++c) power -= double(store_.f(c)[i]) * double(store_.v(c)[i]);
+            for (int c = 0; c < dimension::rot_dim; ++c)
+                power -= double(store_.torque(c)[i]) * double(store_.omega(c)[i]);
+        }
+        return power;
+    }
+
+    /// The ledger after a force evaluation that ended a step of h (0: the first one): the
+    /// driven particles' work by the trapezoidal rule, the dissipation the threads tallied.
+    void account(double h) noexcept {
+        double power = 0.0;
+        for (auto& q : parts_) {
+            power += q.power_in;
+            ledger_.damping += q.damping;
+            ledger_.friction += q.friction;
+            ledger_.local_damping += q.local;
+            q = {};
+        }
+        ledger_.work_in += 0.5 * h * (power_prev_ + power);
+        power_prev_ = power;
+    }
+
+    /// The stored energies of the current state into e.
+    void stored_energy(energy_balance& e) const {
+        const auto im = store_.inv_mass();
+        const auto ii = store_.inv_inertia();
+        const auto m = store_.mass();
+        const auto in = store_.inertia();
+        double kin = 0.0, pot = 0.0;
+        for (std::size_t i = 0; i < store_.size(); ++i) {
+            if (im[i] > scalar(0)) {
+                double v2 = 0.0, gx = 0.0;
+                for (int c = 0; c < D; ++c) {
+                    v2 += double(store_.v(c)[i]) * double(store_.v(c)[i]);
+                    gx += double(gravity_[c]) * double(store_.x(c)[i]);
+                }
+                kin += 0.5 * double(m[i]) * v2;
+                pot -= double(m[i]) * gx;
+            }
+            if (ii[i] > scalar(0)) {
+                double w2 = 0.0;
+                for (int c = 0; c < dimension::rot_dim; ++c) w2 += double(store_.omega(c)[i]) * double(store_.omega(c)[i]);
+                kin += 0.5 * double(in[i]) * w2;
+            }
+        }
+        // the integrator's own measure of the kinetic energy (velocity Verlet:
+        // m v_{n-1/2} . v_{n+1/2} / 2), which its steps keep far better than m v_n^2 / 2
+        if constexpr (requires { integrator::kinetic_energy_correction(store_, scalar(0)); })
+            if (forces_valid_) kin += integrator::kinetic_energy_correction(store_, static_cast<scalar>(dt_));
+        e.kinetic = kin;
+        e.gravity_potential = pot;
+        if constexpr (has_bonds) e.bond_strain = bond_energy();
+        if constexpr (has_contacts) e.contact_elastic = contact_energy();
+    }
+
+    /// Starts the ledger at the current state (the neighbour list brought up to date first,
+    /// so the contact energy sees every touching pair).
+    void start_ledger() {
+        if constexpr (has_contacts) prepare_neighbors();
+        ledger_ = {};
+        stored_energy(ledger_);
+        ledger_.start = ledger_.stored();
+        ledger_.kinetic = ledger_.bond_strain = ledger_.contact_elastic = ledger_.gravity_potential = 0.0;
+        for (auto& q : parts_) q = {};
+        // the power of the forces the next step starts from (set by that step's first force
+        // evaluation when they are not known yet)
+        power_prev_ = forces_valid_ ? driven_power(0, store_.size()) : 0.0;
+        ledger_started_ = true;
     }
 
 #ifdef _OPENMP
@@ -590,6 +811,7 @@ private:
         for (auto* v : {&contact_time_, &bond_time_, &pairs_done_, &rate_}) v->assign(team, 0.0);
         const std::uint64_t base = steps_;
         const bool initial = !forces_valid_;
+        if constexpr (tracks_energy) parts_.resize(std::max<std::size_t>(parts_.size(), team));
 #pragma omp parallel num_threads(team)
         {
             const int t = omp_get_thread_num(), nt = omp_get_num_threads();
@@ -602,7 +824,7 @@ private:
                 }
                 forces_share(scalar(0), t, nt);
 #pragma omp barrier
-                gather_share(lo, hi);
+                gather_share(lo, hi, scalar(0), t);
             }
             for (std::size_t s = 0; s < n; ++s) {
                 if constexpr (range_integrator) {
@@ -617,13 +839,17 @@ private:
                 {
                     steps_ = base + s;
                     time_ = clock_at(steps_);
+                    if constexpr (tracks_energy) {
+                        if (s > 0) account(double(h));
+                        else if (initial) account(0.0);
+                    }
                     commit_pending();
                     prepare_threaded();
                     if constexpr (has_contacts) balance(nt);
                 }
                 forces_share(h, t, nt);
 #pragma omp barrier
-                gather_share(lo, hi);
+                gather_share(lo, hi, h, t);
                 if constexpr (range_integrator) {
                     integrator::after_force(store_, h, lo, hi);
                 } else {
@@ -635,6 +861,10 @@ private:
         }
         steps_ = base + n;
         time_ = clock_at(steps_);
+        if constexpr (tracks_energy) {
+            if (n > 0) account(double(h));
+            else if (initial) account(0.0);
+        }
         commit_pending();
         forces_valid_ = true;
     }
@@ -643,9 +873,11 @@ private:
     void prepare_threaded() {
         const std::size_t np = store_.size();
         if constexpr (has_contacts) {
-            const auto builds = nl_.builds();
             prepare_neighbors();
-            if (nl_.builds() != builds || contact_incidence_.offsets.size() != np + 1) {
+            // keyed on the list's build count: a rebuild outside the step (the time-step
+            // estimate, the ledger's start) must renew the orders too
+            if (nl_.builds() != incidence_builds_ || contact_incidence_.offsets.size() != np + 1) {
+                incidence_builds_ = nl_.builds();
                 const auto off = nl_.offsets();
                 const auto nb = nl_.partners();
                 detail::reserve_headroom(row_of_, nl_.pair_count());
@@ -676,7 +908,7 @@ private:
     /// which thread computes an item never changes its result.
     void forces_share(scalar h, int t, int nt) {
         const std::size_t np = store_.size();
-        detail::slot_sink<dimension> sink(contact_slots_, bond_slots_);
+        detail::slot_sink<dimension, tracks_energy> sink(contact_slots_, bond_slots_);
         const double t0 = omp_get_wtime();
         if constexpr (has_contacts) {
             const auto off = nl_.offsets();
@@ -690,6 +922,10 @@ private:
                                             store_.materials().size(), h, std::span<const std::uint8_t>(skip_), lo, hi,
                                             sink);
             pairs_done_[std::size_t(t)] = double(off[hi] - off[lo]);
+            if constexpr (tracks_energy) {
+                parts_[std::size_t(t)].damping += sink.damping;
+                parts_[std::size_t(t)].friction += sink.friction;
+            }
         }
         const double t1 = omp_get_wtime();
         if constexpr (has_bonds) {
@@ -740,11 +976,13 @@ private:
         }
     }
 
-    void gather_share(std::size_t lo, std::size_t hi) {
+    /// Thread t: the forces of its particles [lo, hi), then their local damping and ledger.
+    void gather_share(std::size_t lo, std::size_t hi, scalar h, int t) {
         detail::gather_forces(store_, lo, hi, has_contacts ? &contact_incidence_ : nullptr,
                               has_contacts ? &contact_slots_ : nullptr, has_bonds ? &bond_incidence_ : nullptr,
                               has_bonds ? &bond_slots_ : nullptr, has_bonds ? bonds_.alive().data() : nullptr,
                               has_gravity_ ? gravity_.data() : nullptr);
+        finish_forces(lo, hi, h, tracks_energy ? &parts_[std::size_t(t)] : nullptr);
     }
 
     /// One thread: the breaks found by the last force evaluation, in bond order.
@@ -806,6 +1044,7 @@ private:
     /// Logs the break; the pair feels the contact law from the next step on.
     void commit_break(std::size_t b, const bond::break_record& rec) {
         breaks_.push_back(rec);
+        if constexpr (tracks_energy) ledger_.breakage += bond_energy(b); // before the store clears it
         if constexpr (has_contacts)
             if (!skip_.empty() && bonds_.slot()[b] != bond_store_type::npos) skip_[bonds_.slot()[b]] = 0;
     }
@@ -893,10 +1132,18 @@ private:
     unsigned threads_ = 1;
     bool auto_threads_ = false;
     std::size_t guard_every_ = 100;
+    double local_damping_ = 0.0;
+    // the energy ledger (tracks_energy): its integrals, per-thread tallies, the driven power at
+    // the last force evaluation
+    energy_balance ledger_;
+    std::vector<ledger_part> parts_;
+    double power_prev_ = 0.0;
+    bool ledger_started_ = false;
     // per-slot and per-bond forces and the per-particle order for the threaded step
     detail::incidence contact_incidence_, bond_incidence_;
     detail::item_forces<scalar, D, dimension::rot_dim> contact_slots_, bond_slots_;
     std::vector<std::uint32_t> row_of_;
+    std::size_t incidence_builds_ = 0;
     std::vector<std::size_t> touching_parts_;
 #ifdef _OPENMP
     std::vector<std::vector<pending_break>> pending_;

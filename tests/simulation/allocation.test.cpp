@@ -88,7 +88,7 @@ void flowing_box_allocations(unsigned threads) {
     floe::scene::add_granular_box(sim, box);
     sim.set_time_step(0.2 * sim.critical_time_step());
     sim.set_threads(threads);
-    warm_up(sim, 1000);
+    warm_up(sim, 2000);
     const auto builds = sim.neighbors().builds();
     const long n = allocations_during(sim, 1000);
     MESSAGE("neighbour rebuilds during the counted steps: " << sim.neighbors().builds() - builds);

@@ -9,7 +9,7 @@
 ///   k_t      = S_t = 8 G* a    (Mindlin)
 ///   gamma_n  = 2 sqrt(5/6) zeta sqrt(S_n m*),  gamma_t = 2 sqrt(5/6) zeta sqrt(S_t m*)
 ///   zeta     = -ln e / sqrt(pi^2 + ln^2 e)
-///   F_t      = -k_t xi - gamma_t v_t,  |F_t| <= mu F_n
+///   F_t      = -k_t xi - gamma_t v_t  while k_t |xi| <= mu F_n; else mu F_n along -xi (sliding)
 ///
 /// E*, G*, R*, m* as in core/material.hpp and contact/pair.hpp. Head-on contact duration for
 /// e = 1 (Johnson 1985): t_c = 2.87 (m*^2 / (R* E*^2 v))^(1/5).

@@ -7,7 +7,7 @@
 ///   k_t     = kt_ratio k_n            (LIGGGHTS: kt = kn; 2/7 with ktToKnUser)
 ///   gamma_n = 2 zeta sqrt(k_n m*),  gamma_t = 2 zeta sqrt(k_t m*)   (tangential damping on)
 ///   zeta    = -ln e / sqrt(pi^2 + ln^2 e)
-///   F_t     = -k_t xi - gamma_t v_t,  |F_t| <= mu F_n
+///   F_t     = -k_t xi - gamma_t v_t  while k_t |xi| <= mu F_n; else mu F_n along -xi (sliding)
 ///
 /// k_n is either given (`stiffness`, N/m) or, with stiffness = 0, taken from the materials at
 /// a characteristic impact velocity V as LIGGGHTS does:

@@ -6,7 +6,7 @@
 /// and damping coefficients:
 ///
 ///   F_n = f_elastic(delta) - gamma_n v_n            (v_n > 0: separating; F_n > 0: repulsive)
-///   F_t = -k_t xi - gamma_t v_t,  |F_t| <= mu max(F_n, 0)
+///   F_t = -k_t xi - gamma_t v_t  while k_t |xi| <= mu max(F_n, 0); else mu F_n along -xi
 ///
 /// where xi is the tangential displacement accumulated since the contact began, kept in the
 /// current tangent plane.

@@ -129,6 +129,25 @@ inline void report_break(bond_store<S, D>& bs, std::size_t b, const Stress& st, 
     on_break(b, rs >= rt ? bond::break_mode::tension : bond::break_mode::shear, st.sigma, st.tau);
 }
 
+/// break_at_midpoint: with the energy ledger on (`Sink::tracks_energy`), a bond that breaks
+/// is handed to `on_break` holding the mean of its forces before and after this step's
+/// increment. Its force last acted at the previous evaluation, which in velocity Verlet covers
+/// the motion up to the half step; the strain energy of the mean state is the energy the bond
+/// held there, so that is what the ledger counts as released (the trial state over-counts it by
+/// half an increment, several per cent of the released energy in a fast crack). The store's
+/// history of a broken bond is not used again, so the step's motion is unchanged.
+///
+/// A chunk's forces and moments before the increment, in the history's frame of this step
+/// (3D loop, ledger on).
+template <class S, bool On>
+struct previous_history {};
+template <class S>
+struct previous_history<S, true> {
+    alignas(16) S fn[bond_chunk];
+    alignas(16) S fs[3][bond_chunk];
+    alignas(16) S ms[3][bond_chunk];
+};
+
 /// The two bonds of one lane pair of a chunk's loop: b = c0 + e and b + 1 (the last odd bond of
 /// a chunk runs in both lanes; lane 1 is then dropped), their particles, which are intact, and
 /// `own(a)`: the pair's entries of a per-bond array.
@@ -214,9 +233,10 @@ void bond_forces_2d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 2>&
             const P un = dvx * nx + dvy * ny;
             const P ut = (dvy * nx - dvx * ny) - (ai * wi + aj * wj);
 
-            const P fnb = own(fn) + own(kna) * un * pdt;
-            const P ftb = own(ft) - own(kta) * ut * pdt;
-            const P mzb = own(mz) - own(kni) * ((wj - wi) * pdt);
+            const P fn0 = own(fn), ft0 = own(ft), mz0 = own(mz);
+            const P fnb = fn0 + own(kna) * un * pdt;
+            const P ftb = ft0 - own(kta) * ut * pdt;
+            const P mzb = mz0 - own(kni) * ((wj - wi) * pdt);
             if (on0 && on1) {
                 fnb.store(fn + b);
                 ftb.store(ft + b);
@@ -241,6 +261,11 @@ void bond_forces_2d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 2>&
                     const auto st =
                         Law::stress(fnb.lane(l), ft_abs.lane(l), mz_abs.lane(l), S(0), area[bl], bend[bl], S(1));
                     if (st.sigma > smax[bl] || st.tau > tmax[bl]) {
+                        if constexpr (Sink::tracks_energy) { // see break_at_midpoint
+                            fn[bl] = S(0.5) * (fn0.lane(l) + fnb.lane(l));
+                            ft[bl] = S(0.5) * (ft0.lane(l) + ftb.lane(l));
+                            mz[bl] = S(0.5) * (mz0.lane(l) + mzb.lane(l));
+                        }
                         report_break(bs, bl, st, on_break);
                         apply[l] = false;
                     }
@@ -305,6 +330,7 @@ void bond_forces_3d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 3>&
     // 2D loop): geometry; history update; stress check and forces (reading back the history just
     // stored, from L1). Short bodies keep many bonds in flight.
     alignas(16) S n_[3][bond_chunk], s_[bond_chunk];
+    previous_history<S, Sink::tracks_energy> before; // the energy ledger's break_at_midpoint
     for (std::size_t c0 = lo; c0 < std::min(hi, nbonds); c0 += bond_chunk) {
         const std::size_t m = std::min({bond_chunk, nbonds - c0, hi - c0});
         for (std::size_t e = 0; e < m; e += 2) { // bonds c0 + e and c0 + e + 1 (the last one twice)
@@ -375,6 +401,13 @@ void bond_forces_3d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 3>&
                     mv[c] = cs * mv[c] + sn * nxm[c] + nm * n[c];
                 }
             }
+            if constexpr (Sink::tracks_energy) {
+                own(fn).store(before.fn + e);
+                for (int c = 0; c < 3; ++c) {
+                    fv[c].store(before.fs[c] + e);
+                    mv[c].store(before.ms[c] + e);
+                }
+            }
             const P un = dot(vel, n);
             const P fnb = own(fn) + own(kna) * un * pdt;
             const P kt = own(kta);
@@ -428,6 +461,14 @@ void bond_forces_3d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 3>&
                     const auto st = Law::stress(fnb.lane(l), ft_abs.lane(l), mb_abs.lane(l), mtw_abs.lane(l), area[bl],
                                                 bend[bl], polar[bl]);
                     if (st.sigma > smax[bl] || st.tau > tmax[bl]) {
+                        if constexpr (Sink::tracks_energy) { // see break_at_midpoint
+                            const std::size_t el = e + std::size_t(l);
+                            fn[bl] = S(0.5) * (before.fn[el] + fn[bl]);
+                            for (int c = 0; c < 3; ++c) {
+                                fs[c][bl] = S(0.5) * (before.fs[c][el] + fs[c][bl]);
+                                ms[c][bl] = S(0.5) * (before.ms[c][el] + ms[c][bl]);
+                            }
+                        }
                         report_break(bs, bl, st, on_break);
                         apply[l] = false;
                     }

@@ -13,9 +13,12 @@
 /// Tangential history xi (LIGGGHTS `tangential history`, Cundall & Strack 1979): each step the
 /// stored displacement is projected onto the current tangent plane and rescaled to its old
 /// length (a rigid rotation with the contact), then xi += v_t dt. In 2D the tangent plane is the
-/// line along t = (-n_y, n_x), so the rotated spring is sign(xi . t) |xi| t. When
-/// |F_t| > mu F_n the force is scaled to the cap and xi reset to match it:
-/// xi = -(F_t + gamma_t v_t) / k_t.
+/// line along t = (-n_y, n_x), so the rotated spring is sign(xi . t) |xi| t. The spring force
+/// -k_t xi is tested against the cap: when |k_t xi| > mu F_n the pair slides, F_t is the spring
+/// force scaled to mu F_n and xi is cut to the same length (|xi| = mu F_n / k_t), with no
+/// tangential dashpot; otherwise F_t = -k_t xi - gamma_t v_t. (Capping spring plus dashpot
+/// and resetting xi = -(F_t + gamma_t v_t) / k_t instead stores up to the pair's kinetic energy
+/// in the spring when mu is small: the energy ledger shows it as energy made from nothing.)
 ///
 /// Speed: the particle fields are read through raw pointers taken once (the store does not
 /// change size during the loop); 1/|d|, 1/(r_i + r_j) (for R* = r_i r_j / (r_i + r_j)) and
@@ -74,6 +77,7 @@ struct contact_scratch {
     alignas(16) S hist[D][n]; ///< the stored spring, then the updated one
     alignas(16) S ft[D][n];
     alignas(16) S fn[n];
+    alignas(16) S spring2[n]; ///< |xi|^2 before the step (energy ledger only)
 };
 
 /// Adds contact forces and torques to `p`; returns the number of touching pairs. Slots with
@@ -190,7 +194,7 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
             const std::size_t i0 = sc.first[e], i1 = sc.first[e + 1];
             const std::size_t j0 = sc.second[e], j1 = sc.second[e + 1];
             const P ai = P::load(sc.ai + e), aj = P::load(sc.aj + e);
-            const P kt = P::load(sc.k_t + e), gt = P::load(sc.gamma_t + e);
+            const P kt = P::load(sc.k_t + e);
             P nrm[D];
             for (int c = 0; c < D; ++c) nrm[c] = P::load(sc.nrm[c] + e);
 
@@ -213,12 +217,17 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
             P vt[D];
             for (int c = 0; c < D; ++c) vt[c] = vrel[c] - vn * nrm[c];
             (P::load(sc.f_elastic + e) - P::load(sc.gamma_n + e) * vn).store(sc.fn + e);
+            if constexpr (Sink::tracks_energy) { // the normal dashpot: gamma_n v_n^2 dt
+                const P q = P::load(sc.gamma_n + e) * vn * vn * pdt;
+                sink.damping += double(q.lane(0)) + (e + 1 < m ? double(q.lane(1)) : 0.0);
+            }
 
             // tangential spring: rotate the stored displacement into the tangent plane
             P s[D];
             for (int c = 0; c < D; ++c) s[c] = P::load(sc.hist[c] + e);
             P old_len2 = s[0] * s[0];
             for (int c = 1; c < D; ++c) old_len2 = old_len2 + s[c] * s[c];
+            if constexpr (Sink::tracks_energy) old_len2.store(sc.spring2 + e);
             const M had = old_len2 > zero;
             if (had.any()) {
                 if constexpr (D == 2) {
@@ -239,7 +248,7 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
             }
             for (int c = 0; c < D; ++c) {
                 s[c] = s[c] + vt[c] * pdt;
-                (-kt * s[c] - gt * vt[c]).store(sc.ft[c] + e);
+                (-kt * s[c]).store(sc.ft[c] + e); // the spring's force; the dashpot's comes in stage 5
                 s[c].store(sc.hist[c] + e);
                 vt[c].store(sc.d[c] + e); // d is not needed any more: it keeps v_t for stage 5
             }
@@ -257,30 +266,39 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
                 s[c] = P::load(sc.hist[c] + e);
                 nrm[c] = P::load(sc.nrm[c] + e);
             }
+            // the spring alone against the cap (LIGGGHTS `tangential history`): a sliding pair
+            // feels mu F_n along the spring, whose length is cut to match; a sticking one the
+            // spring plus its dashpot
             P ft2 = ft[0] * ft[0];
             for (int c = 1; c < D; ++c) ft2 = ft2 + ft[c] * ft[c];
             const P cap = pmu * select(fn > zero, fn, zero);
             const M slide = ft2 > cap * cap;
+            const P gt = P::load(sc.gamma_t + e);
             if (slide.any()) {
-                // scale F_t to the cap, reset the spring to match: one division for cap / |F_t|
-                // and 1 / k_t (k_t = 0: the spring is cleared)
-                const P kt = P::load(sc.k_t + e), gt = P::load(sc.gamma_t + e);
-                const M stiff = kt > zero;
-                const P kts = select(stiff, kt, one);
-                const P len = sqrt(ft2);
-                const P qk = one / (len * kts);
-                const P scale = cap * kts * qk;
-                const P inv_kt = len * qk;
+                const P scale = select(slide, cap / sqrt(select(slide, ft2, one)), one);
                 for (int c = 0; c < D; ++c) {
-                    const P fts = ft[c] * scale;
                     const P vt = P::load(sc.d[c] + e);
-                    s[c] = select(slide, select(stiff, -(fts + gt * vt) * inv_kt, zero), s[c]);
-                    ft[c] = select(slide, fts, ft[c]);
+                    s[c] = select(slide, s[c] * scale, s[c]);
+                    ft[c] = select(slide, ft[c] * scale, ft[c] - gt * vt);
                 }
+            } else {
+                for (int c = 0; c < D; ++c) ft[c] = ft[c] - gt * P::load(sc.d[c] + e);
             }
             for (int c = 0; c < D; ++c) {
                 hist[c][k0] = s[c].lane(0);
                 if (two) hist[c][k1] = s[c].lane(1);
+            }
+            if constexpr (Sink::tracks_energy) {
+                // what the tangential force took out of the relative motion, -F_t . v_t dt,
+                // less what its spring now stores more, k_t (|xi|^2 - |xi_before|^2) / 2:
+                // friction where the pair slides, damping where it sticks
+                P work = zero, now2 = zero;
+                for (int c = 0; c < D; ++c) {
+                    work = work + ft[c] * P::load(sc.d[c] + e);
+                    now2 = now2 + s[c] * s[c];
+                }
+                const P lost = -work * pdt - half * P::load(sc.k_t + e) * (now2 - P::load(sc.spring2 + e));
+                for (int l = 0; l < (two ? 2 : 1); ++l) (slide.lane(l) ? sink.friction : sink.damping) += double(lost.lane(l));
             }
 
             const P ai = P::load(sc.ai + e), aj = P::load(sc.aj + e);

@@ -26,9 +26,22 @@
 
 namespace floe::detail {
 
+/// What a contact loop dissipates, J, when the energy ledger is on (`Sink::tracks_energy`);
+/// nothing, and no code in the loop, when it is off.
+template <bool On>
+struct dissipation_tally {
+    static constexpr bool tracks_energy = false;
+};
+template <>
+struct dissipation_tally<true> {
+    static constexpr bool tracks_energy = true;
+    double damping = 0.0;  ///< dashpots
+    double friction = 0.0; ///< Coulomb slip
+};
+
 /// Adds each force and torque to the particles at once.
-template <class Dim>
-struct scatter_sink {
+template <class Dim, bool Energy = false>
+struct scatter_sink : dissipation_tally<Energy> {
     using S = typename Dim::scalar;
     static constexpr int D = Dim::dim;
     static constexpr int R = Dim::rot_dim;
@@ -88,8 +101,8 @@ private:
 };
 
 /// Keeps each contact's and bond's forces in `item_forces`, for `gather_forces`.
-template <class Dim>
-struct slot_sink {
+template <class Dim, bool Energy = false>
+struct slot_sink : dissipation_tally<Energy> {
     using S = typename Dim::scalar;
     static constexpr int D = Dim::dim;
     static constexpr int R = Dim::rot_dim;

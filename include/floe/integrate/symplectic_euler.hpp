@@ -30,6 +30,15 @@ struct symplectic_euler {
     }
     template <class Dim>
     static void after_force(particle_store<Dim>&, typename Dim::scalar, std::size_t, std::size_t) noexcept {}
+
+    /// The stored v is the leapfrog's v_{n-1/2} (it moved the particles from x_{n-1} to x_n);
+    /// m v_{n-1/2} . v_{n+1/2} / 2 - m v^2 / 2 = dt F_n . v / 2 over the free particles, J
+    /// (see velocity_verlet::kinetic_energy_correction).
+    template <class Dim>
+    [[nodiscard]] static double kinetic_energy_correction(const particle_store<Dim>& p,
+                                                          typename Dim::scalar dt) noexcept {
+        return 0.5 * double(dt) * detail::force_dot_velocity(p);
+    }
 };
 
 static_assert(Integrator<symplectic_euler, disk2d<double>>);

@@ -54,6 +54,35 @@ void drift(particle_store<Dim>& p, typename Dim::scalar dt, std::size_t lo, std:
     for (int k = 0; k < Dim::rot_dim; ++k) w[k] = p.omega(k).data();
     for (std::size_t i = lo; i < n; ++i) Dim::rotate(q, i, w, dt);
 }
+/// sum over free particles of |F|^2 / m + |T|^2 / I.
+template <class Dim>
+[[nodiscard]] double force_norm_over_mass(const particle_store<Dim>& p) noexcept {
+    const auto im = p.inv_mass();
+    const auto ii = p.inv_inertia();
+    double sum = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        double f2 = 0.0, t2 = 0.0;
+        for (int k = 0; k < Dim::dim; ++k) f2 += double(p.f(k)[i]) * double(p.f(k)[i]);
+        for (int k = 0; k < Dim::rot_dim; ++k) t2 += double(p.torque(k)[i]) * double(p.torque(k)[i]);
+        sum += f2 * double(im[i]) + t2 * double(ii[i]);
+    }
+    return sum;
+}
+
+/// sum over free particles of F . v + T . w.
+template <class Dim>
+[[nodiscard]] double force_dot_velocity(const particle_store<Dim>& p) noexcept {
+    const auto im = p.inv_mass();
+    const auto ii = p.inv_inertia();
+    double sum = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        double fv = 0.0, tw = 0.0;
+        for (int k = 0; k < Dim::dim; ++k) fv += double(p.f(k)[i]) * double(p.v(k)[i]);
+        for (int k = 0; k < Dim::rot_dim; ++k) tw += double(p.torque(k)[i]) * double(p.omega(k)[i]);
+        sum += (im[i] > 0 ? fv : 0.0) + (ii[i] > 0 ? tw : 0.0);
+    }
+    return sum;
+}
 } // namespace detail
 
 struct velocity_verlet {
@@ -76,6 +105,16 @@ struct velocity_verlet {
     template <class Dim>
     static void after_force(particle_store<Dim>& p, typename Dim::scalar dt, std::size_t lo, std::size_t hi) noexcept {
         detail::kick(p, typename Dim::scalar(0.5) * dt, lo, hi);
+    }
+
+    /// m v_{n-1/2} . v_{n+1/2} / 2 - m v_n^2 / 2 = -dt^2 |F_n|^2 / (8 m), summed over the free
+    /// particles with their torques, J. The kinetic energy in that form plus the potential is
+    /// what the scheme conserves exactly for linear forces (the leapfrog invariant), while
+    /// m v_n^2 / 2 swings by up to (omega dt)^2 / 8 of a mode's energy; the energy ledger uses it.
+    template <class Dim>
+    [[nodiscard]] static double kinetic_energy_correction(const particle_store<Dim>& p,
+                                                          typename Dim::scalar dt) noexcept {
+        return -0.125 * double(dt) * double(dt) * detail::force_norm_over_mass(p);
     }
 };
 
