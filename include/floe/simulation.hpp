@@ -368,6 +368,18 @@ public:
                     const bool found = it != springs.end() && it->a == key.a && it->b == key.b;
                     for (int c = 0; c < D; ++c) xi_[c][k] = found ? sign * it->xi[std::size_t(c)] : scalar(0);
                 }
+            if constexpr (tracks_energy) { // the ledger's memory of the springs, from them
+                memory_.clear(nl_.pair_count());
+                for_each_touching([&](std::size_t, std::size_t, std::uint32_t k, scalar delta, const auto& pr, const vector&) {
+                    const scalar kt = contact_.coefficients(delta, pr).k_t;
+                    scalar s2 = 0;
+                    for (int c = 0; c < D; ++c) {
+                        s2 += xi_[c][k] * xi_[c][k];
+                        memory_.ft[std::size_t(c)][k] = -kt * xi_[c][k];
+                    }
+                    memory_.spring[k] = scalar(0.5) * kt * s2;
+                });
+            }
         }
     }
 
@@ -620,6 +632,7 @@ private:
             for (std::size_t k = 0; k < prev.size(); ++k)
                 if (prev[k] != neighbor_list::npos) xi_[c][k] = xi_old_[c][prev[k]];
         }
+        if constexpr (tracks_energy) memory_.remap(prev, neighbor_list::npos);
     }
 
     void compute_forces(scalar h) {
@@ -628,6 +641,7 @@ private:
         if constexpr (has_contacts) {
             prepare_neighbors();
             detail::scatter_sink<dimension, tracks_energy> sink(store_);
+            if constexpr (tracks_energy) sink.memory = &memory_;
             touching_ = detail::contact_forces_rows(store_, contact_, nl_, xi_,
                                                     std::span<const pair_moduli<scalar>>(moduli_),
                                                     store_.materials().size(), h,
@@ -909,6 +923,7 @@ private:
     void forces_share(scalar h, int t, int nt) {
         const std::size_t np = store_.size();
         detail::slot_sink<dimension, tracks_energy> sink(contact_slots_, bond_slots_);
+        if constexpr (tracks_energy) sink.memory = &memory_;
         const double t0 = omp_get_wtime();
         if constexpr (has_contacts) {
             const auto off = nl_.offsets();
@@ -1136,6 +1151,7 @@ private:
     // the energy ledger (tracks_energy): its integrals, per-thread tallies, the driven power at
     // the last force evaluation
     energy_balance ledger_;
+    detail::contact_memory<scalar, D> memory_;
     std::vector<ledger_part> parts_;
     double power_prev_ = 0.0;
     bool ledger_started_ = false;

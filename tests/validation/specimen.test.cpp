@@ -19,7 +19,9 @@ constexpr double paper_tol = 0.10;
 // in the timing of the first breaks.
 constexpr double floe_tol = 0.03;
 
-using model = floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::parallel_bond>;
+// with the energy ledger, so both runs also check that it closes through fracture
+using model = floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::parallel_bond,
+                          floe::integrate::velocity_verlet, floe::track_energy>;
 
 floe::measure::test_outcome run(floe::scene::test_kind kind) {
     const bool bend = kind == floe::scene::test_kind::bending;
@@ -43,6 +45,13 @@ floe::measure::test_outcome run(floe::scene::test_kind kind) {
     opt.sample_interval = 1e-5;
     const auto out = floe::measure::run_specimen_test(sim, sp, opt, [](double, double) {});
     REQUIRE(out.failed);
+    // issue: the balance closes within 1 % over a run to fracture at the paper's defaults
+    const auto en = sim.energy();
+    MESSAGE("energy: work " << en.work_in << " J, stored " << en.stored() - en.start << " J, dissipated "
+                            << en.dissipated() << " J, residual " << 100 * en.relative_residual() << " %");
+    CHECK(en.work_in > 0.0);
+    CHECK(en.breakage > 0.0);
+    CHECK(en.relative_residual() < 0.01);
     return out;
 }
 

@@ -77,7 +77,6 @@ struct contact_scratch {
     alignas(16) S hist[D][n]; ///< the stored spring, then the updated one
     alignas(16) S ft[D][n];
     alignas(16) S fn[n];
-    alignas(16) S spring2[n]; ///< |xi|^2 before the step (energy ledger only)
 };
 
 /// Adds contact forces and torques to `p`; returns the number of touching pairs. Slots with
@@ -217,9 +216,14 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
             P vt[D];
             for (int c = 0; c < D; ++c) vt[c] = vrel[c] - vn * nrm[c];
             (P::load(sc.f_elastic + e) - P::load(sc.gamma_n + e) * vn).store(sc.fn + e);
-            if constexpr (Sink::tracks_energy) { // the normal dashpot: gamma_n v_n^2 dt
-                const P q = P::load(sc.gamma_n + e) * vn * vn * pdt;
-                sink.damping += double(q.lane(0)) + (e + 1 < m ? double(q.lane(1)) : 0.0);
+            if constexpr (Sink::tracks_energy) { // the normal dashpot: -(F_before + F_now) / 2 . v_n dt
+                const P fd = -P::load(sc.gamma_n + e) * vn;
+                const std::size_t kk[2] = {sc.slot[e], sc.slot[e + 1]};
+                for (int l = 0; l < (e + 1 < m ? 2 : 1); ++l) {
+                    S& before = sink.memory->fd[kk[l]];
+                    if (dt > S(0)) sink.damping -= 0.5 * double(before + fd.lane(l)) * double(vn.lane(l)) * double(dt);
+                    before = fd.lane(l);
+                }
             }
 
             // tangential spring: rotate the stored displacement into the tangent plane
@@ -227,7 +231,6 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
             for (int c = 0; c < D; ++c) s[c] = P::load(sc.hist[c] + e);
             P old_len2 = s[0] * s[0];
             for (int c = 1; c < D; ++c) old_len2 = old_len2 + s[c] * s[c];
-            if constexpr (Sink::tracks_energy) old_len2.store(sc.spring2 + e);
             const M had = old_len2 > zero;
             if (had.any()) {
                 if constexpr (D == 2) {
@@ -289,18 +292,26 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
                 if (two) hist[c][k1] = s[c].lane(1);
             }
             if constexpr (Sink::tracks_energy) {
-                // what the tangential force took out of the relative motion, -F_t . v_t dt,
-                // less what its spring now stores more, k_t (|xi|^2 - |xi_before|^2) / 2:
-                // friction where the pair slides, damping where it sticks
-                P work = zero, now2 = zero;
-                for (int c = 0; c < D; ++c) {
-                    work = work + ft[c] * P::load(sc.d[c] + e);
-                    now2 = now2 + s[c] * s[c];
+                // what the tangential force took out of the relative motion over the step,
+                // -(F_before + F_now) / 2 . v_t dt, less what its spring stores more: friction
+                // where the pair slides, damping where it sticks
+                auto& mem = *sink.memory;
+                P now2 = zero;
+                for (int c = 0; c < D; ++c) now2 = now2 + s[c] * s[c];
+                const P spring = half * P::load(sc.k_t + e) * now2;
+                const std::size_t kk[2] = {k0, k1};
+                for (int l = 0; l < (two ? 2 : 1); ++l) {
+                    const std::size_t k = kk[l];
+                    double work = 0.0;
+                    for (int c = 0; c < D; ++c) {
+                        work += 0.5 * double(mem.ft[std::size_t(c)][k] + ft[c].lane(l)) * double(P::load(sc.d[c] + e).lane(l));
+                        mem.ft[std::size_t(c)][k] = ft[c].lane(l);
+                    }
+                    const double lost = -work * double(dt) - (double(spring.lane(l)) - double(mem.spring[k]));
+                    mem.spring[k] = spring.lane(l);
+                    if (dt > S(0)) (slide.lane(l) ? sink.friction : sink.damping) += lost;
                 }
-                const P lost = -work * pdt - half * P::load(sc.k_t + e) * (now2 - P::load(sc.spring2 + e));
-                for (int l = 0; l < (two ? 2 : 1); ++l) (slide.lane(l) ? sink.friction : sink.damping) += double(lost.lane(l));
             }
-
             const P ai = P::load(sc.ai + e), aj = P::load(sc.aj + e);
             P fj[D];
             for (int c = 0; c < D; ++c) fj[c] = fn * nrm[c] + ft[c];

@@ -26,22 +26,67 @@
 
 namespace floe::detail {
 
+/// Each listed pair's contact forces at the last evaluation, for the energy ledger: the
+/// normal dashpot's force, the tangential force and the tangential spring's energy, by
+/// neighbour-list slot.
+template <class S, int D>
+struct contact_memory {
+    std::array<std::vector<S>, D> ft;
+    std::vector<S> fd, spring;
+
+    /// After a neighbour rebuild: slot k takes the old slot prev[k] (npos: a new pair, zeros).
+    template <class Prev>
+    void remap(const Prev& prev, std::size_t npos) {
+        const auto move = [&](std::vector<S>& v) {
+            std::vector<S>& old = scratch_;
+            old.swap(v);
+            if (v.capacity() < prev.size()) v.reserve(prev.size() + prev.size() / 4 + 16);
+            v.assign(prev.size(), S(0));
+            for (std::size_t k = 0; k < prev.size(); ++k)
+                if (prev[k] != npos && prev[k] < old.size()) v[k] = old[prev[k]];
+        };
+        for (auto& v : ft) move(v);
+        move(fd);
+        move(spring);
+    }
+    void clear(std::size_t n) {
+        for (auto& v : ft) v.assign(n, S(0));
+        fd.assign(n, S(0));
+        spring.assign(n, S(0));
+    }
+
+private:
+    std::vector<S> scratch_;
+};
+
 /// What a contact loop dissipates, J, when the energy ledger is on (`Sink::tracks_energy`);
-/// nothing, and no code in the loop, when it is off.
-template <bool On>
+/// nothing, and no code in the loop, when it is off. Each force's work is taken by the
+/// trapezoidal rule over the displacement of the step, (F_before + F_now) / 2 . v_{n-1/2} dt,
+/// which is how velocity Verlet moves the particles under it, so the tally is second order in
+/// dt (a contact's dashpot alone, taken as gamma v^2 dt, is first order and off by ~0.5 % in a
+/// collision at a fiftieth of the critical step).
+template <bool On, class S = double, int D = 2>
 struct dissipation_tally {
     static constexpr bool tracks_energy = false;
+    void release(std::size_t) noexcept {}
 };
-template <>
-struct dissipation_tally<true> {
+template <class S, int D>
+struct dissipation_tally<true, S, D> {
     static constexpr bool tracks_energy = true;
-    double damping = 0.0;  ///< dashpots
-    double friction = 0.0; ///< Coulomb slip
+    double damping = 0.0;  ///< dashpots, J
+    double friction = 0.0; ///< Coulomb slip, and tangential springs dropped when their contact opens, J
+    contact_memory<S, D>* memory = nullptr;
+    /// Pair k does not touch (any more): the energy its tangential spring held is lost.
+    void release(std::size_t k) noexcept {
+        friction += double(memory->spring[k]);
+        for (auto& v : memory->ft) v[k] = S(0);
+        memory->fd[k] = memory->spring[k] = S(0);
+    }
 };
 
 /// Adds each force and torque to the particles at once.
 template <class Dim, bool Energy = false>
-struct scatter_sink : dissipation_tally<Energy> {
+struct scatter_sink : dissipation_tally<Energy, typename Dim::scalar, Dim::dim> {
     using S = typename Dim::scalar;
     static constexpr int D = Dim::dim;
     static constexpr int R = Dim::rot_dim;
@@ -62,7 +107,9 @@ struct scatter_sink : dissipation_tally<Energy> {
             t[c][j] -= tj[c];
         }
     }
-    void no_contact(std::size_t) noexcept {}
+    void no_contact(std::size_t k) noexcept {
+        if constexpr (Energy) this->release(k);
+    }
     /// A bond: force `fj` on j (its opposite on i), torques tj on j and ti on i.
     void bond(std::size_t, std::size_t i, std::size_t j, const S* fj, const S* tj, const S* ti) noexcept {
         for (int c = 0; c < D; ++c) {
@@ -102,7 +149,7 @@ private:
 
 /// Keeps each contact's and bond's forces in `item_forces`, for `gather_forces`.
 template <class Dim, bool Energy = false>
-struct slot_sink : dissipation_tally<Energy> {
+struct slot_sink : dissipation_tally<Energy, typename Dim::scalar, Dim::dim> {
     using S = typename Dim::scalar;
     static constexpr int D = Dim::dim;
     static constexpr int R = Dim::rot_dim;
@@ -130,6 +177,7 @@ struct slot_sink : dissipation_tally<Energy> {
     /// A listed pair that does not touch adds zeros (cheaper in the gather than a test whose
     /// outcome changes from pair to pair; x + 0 = x).
     void no_contact(std::size_t k) noexcept {
+        if constexpr (Energy) this->release(k);
         for (int c = 0; c < D; ++c) cf[c][k] = S(0);
         for (int c = 0; c < R; ++c) ct[c][2 * k] = ct[c][2 * k + 1] = S(0);
     }
