@@ -81,6 +81,7 @@ public:
     particle_id add_particle(const particle_spec<dimension>& spec) {
         const auto id = store_.add(spec);
         refresh();
+        scene_changed_ = true;
         return id;
     }
     /// Gravity, m/s^2 (default none). Acts on free particles only.
@@ -122,6 +123,7 @@ public:
         const auto r = store_.radius();
         bonds_.add(i, j, bond_.constants(store_.dimension(), r[i], r[j]), axis);
         refresh();
+        scene_changed_ = true;
         return bonds_.size() - 1;
     }
     /// Bonds every pair whose gap is at most `tolerance` times the sum of radii (touching
@@ -223,6 +225,8 @@ public:
     void set_time_step(double dt, time_step_check check = time_step_check::enforce) {
         detail::require_positive("time step", dt);
         if (check == time_step_check::enforce) check_resolution(dt);
+        dt_check_ = check;
+        scene_changed_ = false;
         if (check == time_step_check::enforce) {
             const double limit = critical_time_step();
             if (dt > limit)
@@ -243,7 +247,23 @@ public:
         check_resolution(fraction * limit);
         rebase_clock();
         dt_ = fraction * limit;
+        dt_check_ = time_step_check::enforce;
+        scene_changed_ = false;
         return dt_;
+    }
+
+    /// Particles or bonds were added after the time step was set: the checks of
+    /// `set_time_step` again, on the scene as it is now.
+    void recheck_time_step() {
+        check_resolution(dt_);
+        const double limit = critical_time_step();
+        if (dt_ > limit)
+            throw unstable_time_step("time step " + detail::format_value(dt_) + " s is above the stable limit " +
+                                         detail::format_value(limit) +
+                                         " s of the scene as it is now (particles or bonds were added after "
+                                         "set_time_step); set the step again or force it",
+                                     dt_, limit);
+        scene_changed_ = false;
     }
 
     /// Throws `floe::invalid_argument` when the scalar cannot resolve the scene at time step
@@ -468,6 +488,7 @@ public:
     void step(std::size_t n = 1) {
         if (!(dt_ > 0.0)) throw invalid_argument("time step is not set (call set_time_step first)");
         if (store_.empty()) throw invalid_argument("the scene is empty: add particles before stepping");
+        if (scene_changed_ && dt_check_ == time_step_check::enforce) recheck_time_step();
         if constexpr (tracks_energy)
             if (!ledger_started_) start_ledger();
         if (guard_every_ == 0) {
@@ -781,6 +802,8 @@ private:
     /// Starts the ledger at the current state (the neighbour list brought up to date first,
     /// so the contact energy sees every touching pair).
     void start_ledger() {
+        // the forces first: the kinetic energy in the integrator's form needs them
+        if (!forces_valid_) compute_forces(scalar(0));
         if constexpr (has_contacts) prepare_neighbors();
         ledger_ = {};
         stored_energy(ledger_);
@@ -1148,6 +1171,8 @@ private:
     bool auto_threads_ = false;
     std::size_t guard_every_ = 100;
     double local_damping_ = 0.0;
+    time_step_check dt_check_ = time_step_check::enforce;
+    bool scene_changed_ = false; // particles or bonds added since set_time_step
     // the energy ledger (tracks_energy): its integrals, per-thread tallies, the driven power at
     // the last force evaluation
     energy_balance ledger_;

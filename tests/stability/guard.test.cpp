@@ -87,7 +87,7 @@ TEST_SUITE("stability") {
         CHECK(all_finite(b.sim));
     }
 
-    TEST_CASE("guard: switched off, nothing is checked") {
+    TEST_CASE("guard: switched off nothing is checked") {
         beam b(10.0);
         b.sim.set_guard(0);
         CHECK_NOTHROW(b.sim.step(3000));

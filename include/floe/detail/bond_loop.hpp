@@ -129,6 +129,24 @@ inline void report_break(bond_store<S, D>& bs, std::size_t b, const Stress& st, 
     on_break(b, rs >= rt ? bond::break_mode::tension : bond::break_mode::shear, st.sigma, st.tau);
 }
 
+/// The rate at which the bond's length changed over the step, from the relative velocity of
+/// the centres dv (the displacement of the step is dv dt, exactly, in both integrators), with
+/// v_n = dv . n along the axis n at the end of the step and |d| the length there. With
+/// a = v_n dt along the axis and b^2 = dt^2 (|dv|^2 - v_n^2) across it, the length before was
+/// |d - dv dt| = sqrt((|d| - a)^2 + b^2), so
+///
+///   (|d| - |d - dv dt|) / dt = v_n - dt (|dv|^2 - v_n^2) / (2 (|d| - a)) + O(b^4 / |d|^3)
+///
+/// with 1 / (|d| - a) = (1 + a / |d|) / |d| to the same order. Taking v_n alone (the stretch
+/// along the end axis) counts |d| (1 - cos dtheta) of stretch in every step the bond turns by
+/// dtheta: a spinning floe would build tension and gain energy as (omega dt)^2 per step; here a
+/// rigid turn leaves an error of order dtheta^4.
+template <class P>
+[[nodiscard]] inline P stretch_rate(P vn, P dv2, P inv_len, P dt) noexcept {
+    using S = typename P::scalar;
+    return vn - P(S(0.5)) * dt * (dv2 - vn * vn) * inv_len * (P(S(1)) + vn * dt * inv_len);
+}
+
 /// break_at_midpoint: with the energy ledger on (`Sink::tracks_energy`), a bond that breaks
 /// is handed to `on_break` holding the mean of its forces before and after this step's
 /// increment. Its force last acted at the previous evaluation, which in velocity Verlet covers
@@ -201,7 +219,7 @@ void bond_forces_2d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 2>&
     // two passes over chunks of bonds: the geometry (a square root and a division per bond, a
     // long dependency chain) in a short loop body, so many bonds are in flight at once, then the
     // update and the forces
-    alignas(16) S nx_[bond_chunk], ny_[bond_chunk], s_[bond_chunk];
+    alignas(16) S nx_[bond_chunk], ny_[bond_chunk], s_[bond_chunk], inv_len_[bond_chunk];
     for (std::size_t c0 = lo; c0 < std::min(hi, nbonds); c0 += bond_chunk) {
         const std::size_t m = std::min({bond_chunk, nbonds - c0, hi - c0});
         for (std::size_t e = 0; e < m; e += 2) { // bonds c0 + e and c0 + e + 1 (the last one twice)
@@ -217,6 +235,7 @@ void bond_forces_2d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 2>&
             (dx * inv_dist).store(nx_ + e);
             (dy * inv_dist).store(ny_ + e);
             (dist2 * q).store(s_ + e); // |d| / (r_i + r_j)
+            inv_dist.store(inv_len_ + e);
         }
         for (std::size_t e = 0; e < m; e += 2) {
             const bond_lanes<P> lanes(c0, e, m, alive, bi, bj);
@@ -230,7 +249,7 @@ void bond_forces_2d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 2>&
             const P ai = at_i(rad) * s, aj = at_j(rad) * s;
             const P wi = at_i(w), wj = at_j(w);
             const P dvx = at_j(v0) - at_i(v0), dvy = at_j(v1) - at_i(v1);
-            const P un = dvx * nx + dvy * ny;
+            const P un = stretch_rate(dvx * nx + dvy * ny, dvx * dvx + dvy * dvy, P::load(inv_len_ + e), pdt);
             const P ut = (dvy * nx - dvx * ny) - (ai * wi + aj * wj);
 
             const P fn0 = own(fn), ft0 = own(ft), mz0 = own(mz);
@@ -329,7 +348,7 @@ void bond_forces_3d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 3>&
     // three passes over chunks of bonds, two bonds per iteration in the lanes of a pack2 (see the
     // 2D loop): geometry; history update; stress check and forces (reading back the history just
     // stored, from L1). Short bodies keep many bonds in flight.
-    alignas(16) S n_[3][bond_chunk], s_[bond_chunk];
+    alignas(16) S n_[3][bond_chunk], s_[bond_chunk], inv_len_[bond_chunk];
     previous_history<S, Sink::tracks_energy> before; // the energy ledger's break_at_midpoint
     for (std::size_t c0 = lo; c0 < std::min(hi, nbonds); c0 += bond_chunk) {
         const std::size_t m = std::min({bond_chunk, nbonds - c0, hi - c0});
@@ -345,6 +364,7 @@ void bond_forces_3d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 3>&
             const P inv_dist = q * rsum;
             for (int c = 0; c < 3; ++c) (d[c] * inv_dist).store(n_[c] + e);
             (dist2 * q).store(s_ + e); // |d| / (r_i + r_j)
+            inv_dist.store(inv_len_ + e);
         }
         for (std::size_t e = 0; e < m; e += 2) {
             const bond_lanes<P> lanes(c0, e, m, alive, bi, bj);
@@ -408,7 +428,7 @@ void bond_forces_3d(particle_store<Dim>& p, bond_store<typename Dim::scalar, 3>&
                     mv[c].store(before.ms[c] + e);
                 }
             }
-            const P un = dot(vel, n);
+            const P un = stretch_rate(dot(dv, n), dot(dv, dv), P::load(inv_len_ + e), pdt);
             const P fnb = own(fn) + own(kna) * un * pdt;
             const P kt = own(kta);
             for (int c = 0; c < 3; ++c) fv[c] = fv[c] - kt * (vel[c] - un * n[c]) * pdt;

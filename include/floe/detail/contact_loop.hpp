@@ -128,6 +128,12 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
     std::size_t touching = 0;
     contact_scratch<S, D> sc;
 
+    // the energy ledger's tallies (Sink::tracks_energy), kept in lanes through a chunk: nothing
+    // at a force evaluation without a step
+    P damped = zero, slid_off = zero;
+    const P tally(dt > S(0) ? S(1) : S(0));
+    (void)tally;
+
     // stages 2 to 5 on the m touching pairs gathered in sc
     const auto flush = [&](std::size_t m) {
         if (m == 0) return;
@@ -217,13 +223,13 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
             for (int c = 0; c < D; ++c) vt[c] = vrel[c] - vn * nrm[c];
             (P::load(sc.f_elastic + e) - P::load(sc.gamma_n + e) * vn).store(sc.fn + e);
             if constexpr (Sink::tracks_energy) { // the normal dashpot: -(F_before + F_now) / 2 . v_n dt
+                S* const mem_fd = sink.memory->fd.data();
+                const std::size_t k0 = sc.slot[e], k1 = sc.slot[e + 1];
                 const P fd = -P::load(sc.gamma_n + e) * vn;
-                const std::size_t kk[2] = {sc.slot[e], sc.slot[e + 1]};
-                for (int l = 0; l < (e + 1 < m ? 2 : 1); ++l) {
-                    S& before = sink.memory->fd[kk[l]];
-                    if (dt > S(0)) sink.damping -= 0.5 * double(before + fd.lane(l)) * double(vn.lane(l)) * double(dt);
-                    before = fd.lane(l);
-                }
+                const P valid(S(1), e + 1 < m ? S(1) : S(0));
+                damped = damped - half * (P::gather(mem_fd, k0, k1) + fd) * vn * pdt * tally * valid;
+                mem_fd[k0] = fd.lane(0);
+                if (e + 1 < m) mem_fd[k1] = fd.lane(1);
             }
 
             // tangential spring: rotate the stored displacement into the tangent plane
@@ -296,21 +302,23 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
                 // -(F_before + F_now) / 2 . v_t dt, less what its spring stores more: friction
                 // where the pair slides, damping where it sticks
                 auto& mem = *sink.memory;
-                P now2 = zero;
-                for (int c = 0; c < D; ++c) now2 = now2 + s[c] * s[c];
-                const P spring = half * P::load(sc.k_t + e) * now2;
-                const std::size_t kk[2] = {k0, k1};
-                for (int l = 0; l < (two ? 2 : 1); ++l) {
-                    const std::size_t k = kk[l];
-                    double work = 0.0;
-                    for (int c = 0; c < D; ++c) {
-                        work += 0.5 * double(mem.ft[std::size_t(c)][k] + ft[c].lane(l)) * double(P::load(sc.d[c] + e).lane(l));
-                        mem.ft[std::size_t(c)][k] = ft[c].lane(l);
-                    }
-                    const double lost = -work * double(dt) - (double(spring.lane(l)) - double(mem.spring[k]));
-                    mem.spring[k] = spring.lane(l);
-                    if (dt > S(0)) (slide.lane(l) ? sink.friction : sink.damping) += lost;
+                P work = zero, now2 = zero;
+                for (int c = 0; c < D; ++c) {
+                    S* const prev = mem.ft[std::size_t(c)].data();
+                    work = work + (P::gather(prev, k0, k1) + ft[c]) * P::load(sc.d[c] + e);
+                    now2 = now2 + s[c] * s[c];
+                    prev[k0] = ft[c].lane(0);
+                    if (two) prev[k1] = ft[c].lane(1);
                 }
+                const P spring = half * P::load(sc.k_t + e) * now2;
+                S* const stored = mem.spring.data();
+                const P valid(S(1), two ? S(1) : S(0));
+                const P lost = (-half * work * pdt - (spring - P::gather(stored, k0, k1))) * tally * valid;
+                stored[k0] = spring.lane(0);
+                if (two) stored[k1] = spring.lane(1);
+                const P slid = select(slide, lost, zero);
+                slid_off = slid_off + slid;
+                damped = damped + (lost - slid);
             }
             const P ai = P::load(sc.ai + e), aj = P::load(sc.aj + e);
             P fj[D];
@@ -384,6 +392,10 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
     }
     flush(m);
     touching += m;
+    if constexpr (Sink::tracks_energy) {
+        sink.damping += double(damped.lane(0)) + double(damped.lane(1));
+        sink.friction += double(slid_off.lane(0)) + double(slid_off.lane(1));
+    }
     return touching;
 }
 

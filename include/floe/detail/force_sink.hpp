@@ -78,9 +78,11 @@ struct dissipation_tally<true, S, D> {
     contact_memory<S, D>* memory = nullptr;
     /// Pair k does not touch (any more): the energy its tangential spring held is lost.
     void release(std::size_t k) noexcept {
-        friction += double(memory->spring[k]);
-        for (auto& v : memory->ft) v[k] = S(0);
-        memory->fd[k] = memory->spring[k] = S(0);
+        auto& m = *memory;
+        if (m.fd[k] == S(0) && m.spring[k] == S(0)) return; // most listed pairs (a touching one sets fd)
+        friction += double(m.spring[k]);
+        for (auto& v : m.ft) v[k] = S(0);
+        m.fd[k] = m.spring[k] = S(0);
     }
 };
 

@@ -82,6 +82,9 @@ struct test_result {
     std::size_t a = 0;
     for (std::size_t k = 0; k < peak; ++k)
         if (c[k].load < lo * r.p_max) a = k + 1;
+    // no sample below A before the peak: the curve starts above it (a load applied faster
+    // than the sampling resolves), so there is no rising branch to fit
+    if (a == 0) return r;
     double su = 0, ss = 0, suu = 0, sus = 0;
     std::size_t n = 0;
     for (std::size_t k = a; k <= peak && c[k].load <= hi * r.p_max; ++k) {
@@ -95,6 +98,7 @@ struct test_result {
     r.fit_points = n;
     if (n < 2) return r;
     const double slope = (double(n) * sus - su * ss) / (double(n) * suu - su * su);
+    if (!(slope > 0.0) || !std::isfinite(slope)) return r; // a branch that does not rise: no modulus
     if (s.spec.kind == scene::test_kind::bending) r.modulus = s.spec.span * s.spec.span / (6.0 * s.h) * slope;
     else r.modulus = slope * (which == deformation::gauge ? gauge_length : s.gauge);
     return r;
