@@ -37,7 +37,9 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
     "stray_argument|beam"
     "bad_packing|--packing,bcc"
     "fractional_threads|--threads,1.5"
-    "negative_threads|--threads,-1")
+    "negative_threads|--threads,-1"
+    "local_damping_one|--local-damping,1"
+    "negative_dt_factor|--dt,auto,--dt-factor,-0.5")
   foreach(example three_point_bending uniaxial_compression)
     foreach(case IN LISTS floe_bad_inputs)
       string(FIND "${case}" "|" bar)
