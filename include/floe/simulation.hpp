@@ -227,14 +227,7 @@ public:
         if (check == time_step_check::enforce) check_resolution(dt);
         dt_check_ = check;
         scene_changed_ = false;
-        if (check == time_step_check::enforce) {
-            const double limit = critical_time_step();
-            if (dt > limit)
-                throw unstable_time_step("time step " + detail::format_value(dt) +
-                                             " s is above the stable limit " + detail::format_value(limit) +
-                                             " s of this scene; use a smaller step or force it",
-                                         dt, limit);
-        }
+        if (check == time_step_check::enforce) require_stable(dt, "this scene; use a smaller step or force it");
         rebase_clock();
         dt_ = dt;
     }
@@ -256,14 +249,18 @@ public:
     /// `set_time_step` again, on the scene as it is now.
     void recheck_time_step() {
         check_resolution(dt_);
-        const double limit = critical_time_step();
-        if (dt_ > limit)
-            throw unstable_time_step("time step " + detail::format_value(dt_) + " s is above the stable limit " +
-                                         detail::format_value(limit) +
-                                         " s of the scene as it is now (particles or bonds were added after "
-                                         "set_time_step); set the step again or force it",
-                                     dt_, limit);
+        require_stable(dt_, "the scene as it is now (particles or bonds were added after set_time_step); set "
+                            "the step again or force it");
         scene_changed_ = false;
+    }
+    /// Throws `floe::unstable_time_step` when dt is above `critical_time_step()`; `what` ends
+    /// the message ("... the stable limit L s of <what>").
+    void require_stable(double dt, const std::string& what) {
+        const double limit = critical_time_step();
+        if (dt > limit)
+            throw unstable_time_step("time step " + detail::format_value(dt) + " s is above the stable limit " +
+                                         detail::format_value(limit) + " s of " + what,
+                                     dt, limit);
     }
 
     /// Throws `floe::invalid_argument` when the scalar cannot resolve the scene at time step
