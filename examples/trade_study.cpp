@@ -5,7 +5,7 @@
 // integrator, Cundall local damping, contacts between bonded pairs), then runs and verifies the
 // fastest combination within 1 % and 5 %. Writes docs/trade-offs.md, docs/trade-offs/runs.csv,
 // the plot data (*.dat), gnuplot scripts (*.gp) and, where gnuplot is installed, PNG plots.
-// Every run is on one thread, one after the other, so the wall times compare.
+// Every run is on one thread, one after the other, timed by its CPU time (std::clock).
 //   trade_study [--quick] [--out docs] [--sizes 0.02,0.01,0.005,0.0025] [--reuse docs/trade-offs/runs.csv]
 // --quick leaves out d = 2.5 mm (the size errors are then against d = 5 mm): about 40 min on one
 // core, the full study about two hours. --reuse rewrites the page from an earlier study's CSV
@@ -96,10 +96,10 @@ std::string describe(const setting& s, const setting& base) {
 /// What one run gave.
 struct outcome {
     std::string status = "ok"; ///< "ok", "refused: ..." or "failed: ..."
-    double e_s = no_value, strength = no_value, wall = 0.0, dt = 0.0, dt_critical = 0.0, residual = no_value;
+    double e_s = no_value, strength = no_value, wall = 0.0 /* CPU s */, dt = 0.0, dt_critical = 0.0, residual = no_value;
     std::uint64_t steps = 0;
     std::size_t broken = 0, particles = 0, bonds = 0;
-    int repeats = 1; ///< runs timed (wall is the shortest)
+    int repeats = 1; ///< runs timed (wall holds the shortest CPU time)
     [[nodiscard]] bool ok() const { return status == "ok"; }
 };
 
@@ -151,7 +151,7 @@ outcome run_case(test_kind kind, const setting& s, const study_options& o, const
         }
         out.e_s = r.outcome.result.modulus;
         out.strength = r.outcome.result.strength;
-        out.wall = r.wall;
+        out.wall = r.cpu;
         out.steps = r.steps;
         out.dt = r.dt;
         out.dt_critical = r.dt_critical;
@@ -180,8 +180,8 @@ public:
     explicit runner(study_options o) : o_(o) {}
 
     /// The run of `s` in scene `k`, run on first use. A run shorter than `short_run` seconds of
-    /// wall time is repeated (the results are the same to the bit) until `short_run` seconds
-    /// have passed, at most `max_repeats` times, and its shortest wall time is kept.
+    /// CPU time is repeated (the results are the same to the bit) until `short_run` seconds
+    /// have passed, at most `max_repeats` times, and its shortest CPU time is kept.
     const outcome& get(test_kind k, const setting& s, const setting& base) {
         const std::string id = key(k, s);
         if (const auto it = done_.find(id); it != done_.end()) return it->second;
@@ -203,13 +203,13 @@ public:
         }
         const auto& out = done_.emplace(id, r).first->second;
         if (out.ok())
-            fmt::print(stderr, "      E_s = {:.4g} GPa, {} = {:.4g} MPa, {} steps, {:.2f} s wall{} ({:.0f} s so far)\n",
+            fmt::print(stderr, "      E_s = {:.4g} GPa, {} = {:.4g} MPa, {} steps, {:.2f} s CPU{} ({:.0f} s so far)\n",
                        out.e_s / 1e9, strength_name(k), out.strength / 1e6, out.steps, out.wall,
                        out.repeats > 1 ? fmt::format(" (shortest of {})", out.repeats) : "", elapsed_);
         else fmt::print(stderr, "      {}\n", out.status);
         return out;
     }
-    /// Runs `s` once more and keeps the shorter wall time (for the base, whose time every
+    /// Runs `s` once more and keeps the shorter CPU time (for the base, whose time every
     /// speed-up divides).
     const outcome& retime(test_kind k, const setting& s, const setting& base) {
         outcome& r = done_.at(key(k, s));
@@ -217,7 +217,7 @@ public:
         fmt::print(stderr, "[again] {} [{}] ...\n", scene_name(k), describe(s, base));
         const outcome again = run_case(k, s, o_, scene_name(k));
         elapsed_ += again.wall;
-        fmt::print(stderr, "      {:.2f} s wall (first {:.2f} s)\n", again.wall, r.wall);
+        fmt::print(stderr, "      {:.2f} s CPU (first {:.2f} s)\n", again.wall, r.wall);
         r.wall = std::min(r.wall, again.wall);
         r.repeats += 1;
         return r;
@@ -390,7 +390,7 @@ std::vector<std::tuple<test_kind, setting, outcome>> read_runs(const std::filesy
     const auto c_scene = column("scene"), c_dt = column("dt_factor"), c_speed = column("speed"), c_d = column("d"),
                c_scalar = column("scalar"), c_integ = column("integrator"), c_alpha = column("local_damping"),
                c_contacts = column("contact_bonded"), c_status = column("status"), c_e = column("E_s"),
-               c_f = column("strength"), c_wall = column("wall_s"), c_steps = column("steps"), c_step = column("dt"),
+               c_f = column("strength"), c_wall = column("cpu_s"), c_steps = column("steps"), c_step = column("dt"),
                c_crit = column("dt_critical"), c_broken = column("broken_bonds"), c_res = column("energy_residual_pct"),
                c_part = column("particles"), c_bonds = column("bonds"), c_reps = column("timed_runs", false);
     std::vector<std::tuple<test_kind, setting, outcome>> out;
@@ -675,11 +675,11 @@ int main(int argc, char** argv) {
                     fr.pair_f = rel(fr.r.strength, base_r.strength);
                 }
             }
-            // the base once more, at the end: every speed-up divides its wall time
+            // the base once more, at the end: every speed-up divides its CPU time
             runs.retime(k, base, base);
         }
         for (auto& w : rows) {
-            w.r = runs.get(w.kind, w.s, base); // with the base's final wall time
+            w.r = runs.get(w.kind, w.s, base); // with the base's final CPU time
             const outcome& b = runs.get(w.kind, base, base);
             if (w.r.ok() && b.ok()) w.speedup = b.wall / w.r.wall;
         }
@@ -702,7 +702,7 @@ int main(int argc, char** argv) {
                 candidate c{w->value, std::move(apply), max_err(w->err_e, w->err_f), w->speedup, is_base};
                 if (!w->r.ok()) c.error = no_value;
                 // time step and speed change the number of steps, not the work of one: their cost
-                // is the step count (exact), where the wall time would add noise
+                // is the step count (exact), where the CPU time would add noise
                 const outcome& b = runs.get(k, base, base);
                 if ((knob == "dt" || knob == "speed") && w->r.ok() && b.ok())
                     c.speedup = double(b.steps) / double(w->r.steps);
@@ -844,7 +844,7 @@ int main(int argc, char** argv) {
             std::ofstream csv(dir / "runs.csv");
             csv << "scene,knob,value,dt_factor,speed,d,scalar,integrator,local_damping,contact_bonded,status,E_s,"
                    "strength,err_E_s_pct,err_strength_pct,err_E_s_vs_double_pct,err_strength_vs_double_pct,"
-                   "wall_s,steps,dt,dt_critical,speedup,broken_bonds,energy_residual_pct,particles,bonds,timed_runs\n";
+                   "cpu_s,steps,dt,dt_critical,speedup,broken_bonds,energy_residual_pct,particles,bonds,timed_runs\n";
             auto line = [&](test_kind k, const std::string& knob, const std::string& value, const setting& s,
                             const outcome& r, double ee, double ef, double pe, double pf, double su) {
                 auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string(); };
@@ -901,7 +901,7 @@ int main(int argc, char** argv) {
                 std::sort(pts.begin(), pts.end(), [](const row* a, const row* b) { return a->r.wall < b->r.wall; });
                 const std::string file = fmt::format("{}_{}.dat", sc, kn.id);
                 std::ofstream f(dir / file);
-                f << "# " << series_title.at(kn.id) << ": wall_s |err_E_s|_pct |err_strength|_pct label\n";
+                f << "# " << series_title.at(kn.id) << ": cpu_s |err_E_s|_pct |err_strength|_pct label\n";
                 for (const row* w : pts) {
                     const bool pair = kn.id == "precision";
                     std::string label = w->s == base ? std::string() : w->value;
@@ -919,7 +919,7 @@ int main(int argc, char** argv) {
             {
                 const std::string file = sc + "_combination.dat";
                 std::ofstream f(dir / file);
-                f << "# recommended combinations (verified): wall_s |err_E_s|_pct |err_strength|_pct label\n";
+                f << "# recommended combinations (verified): cpu_s |err_E_s|_pct |err_strength|_pct label\n";
                 bool any = false;
                 std::vector<const recommendation*> mine;
                 for (const auto& rec : recs)
@@ -947,7 +947,7 @@ int main(int argc, char** argv) {
             const double base_e = base_r.ok() && ref_r.ok() ? clamp(rel(base_r.e_s, ref_r.e_s)) : no_value;
             const double base_f = base_r.ok() && ref_r.ok() ? clamp(rel(base_r.strength, ref_r.strength)) : no_value;
             auto panel = [&](int col, const std::string& what, bool key) {
-                std::string plot = fmt::format("set title \"{}: |error of {}| against wall time\"\n"
+                std::string plot = fmt::format("set title \"{}: |error of {}| against CPU time\"\n"
                                                "set ylabel \"|error of {}| (%)\"\n{}\n",
                                                sc, what, what,
                                                key ? "set key at screen 0.81, screen 0.9 left top Left reverse" : "unset key");
@@ -963,11 +963,11 @@ int main(int argc, char** argv) {
                 return plot;
             };
             std::ofstream gp(dir / (sc + ".gp"));
-            gp << "# " << sc << ": |error| against wall time per knob, log scales (written by trade_study; the data "
+            gp << "# " << sc << ": |error| against CPU time per knob, log scales (written by trade_study; the data "
                << "in " << sc << "_*.dat)\n"
                << "set terminal pngcairo size 1400,560 font \",10\"\nset output '" << sc << ".png'\n"
                << "set grid\nset logscale xy\nset format y '%g'\nset format x '%g'\n"
-               << "set xlabel \"wall time (s, one thread)\"\nset yrange [" << floor_pct / 2 << ":*]\n"
+               << "set xlabel \"CPU time (s, one thread)\"\nset yrange [" << floor_pct / 2 << ":*]\n"
                << "set arrow 1 from graph 0, first 1 to graph 1, first 1 nohead dt 2 lc rgb 'red'\n"
                << "set arrow 2 from graph 0, first 5 to graph 1, first 5 nohead dt 2 lc rgb 'orange'\n"
                << "set multiplot layout 1,2 margins 0.05, 0.8, 0.1, 0.92 spacing 0.07\n"
@@ -985,7 +985,7 @@ int main(int argc, char** argv) {
         if (!have_gnuplot) fmt::print(stderr, "warning: gnuplot not found; wrote the .gp scripts only\n");
 
         // --- the page -----------------------------------------------------------------------
-        // timing noise: the time-step runs do the same work per step, so their wall time per step
+        // timing noise: the time-step runs do the same work per step, so their CPU time per step
         // would be one number without it
         std::string noise;
         for (const auto k : scenes) {
@@ -1000,7 +1000,7 @@ int main(int argc, char** argv) {
                 noise += fmt::format("{}{:.1f} to {:.1f} us ({})", noise.empty() ? "" : ", ", lo, hi, scene_name(k));
         }
         noise = noise.empty() ? std::string("not measured")
-                              : "the wall time per step of the time-step runs below, which do the same work per step, "
+                              : "the CPU time per step of the time-step runs below, which do the same work per step, "
                                 "ranges from " + noise;
         std::ostringstream md;
         md << "# Trade-offs: what each speed knob costs in accuracy\n\n"
@@ -1031,11 +1031,13 @@ int main(int argc, char** argv) {
            << mm(sizes.back()) << (quick ? ", `--quick`" : "")
            << ") at the base setting, and its row says how far the model at that size is from the finest model.\n\n"
            << fmt::format("Every run uses one thread{} and the runs go one after the other; the machine has two "
-                          "cores and other work ran beside the study, so wall times carry noise ({}). Speed-up is the "
-                          "base run's wall time over the run's. The energy residual is the ledger's |work in - stored "
+                          "cores, and a run's time is its process's CPU time (std::clock): that leaves out the time it "
+                          "waited while other work ran, not the slow-down of sharing caches and memory bandwidth "
+                          "with it, so times carry noise ({}). Speed-up is the "
+                          "base run's CPU time over the run's. The energy residual is the ledger's |work in - stored "
                           "- dissipated| over the energy that went through it ([model.md](model.md)). A run shorter "
                           "than {:.0f} s is repeated (the results are the same to the bit) until {:.0f} s have passed, "
-                          "at most {} times, and its shortest wall time is kept; the base runs twice, its shorter time "
+                          "at most {} times, and its shortest CPU time is kept; the base runs twice, its shorter time "
                           "kept. The tool travel per load-curve sample (0.2 um) and the simulated time limit (10 mm "
                           "of travel) are the same at every speed. A run the library refuses (for example float where "
                           "a drive step is below float's coordinate resolution) or one that fails is a result: its "
@@ -1052,15 +1054,15 @@ int main(int argc, char** argv) {
                                fmt_wall(b.wall), b.steps);
         };
         md << "## Reference and base\n\n"
-           << "| scene | reference E_s (GPa) | reference strength (MPa) | wall (s) | steps | base E_s (GPa) | "
-              "base strength (MPa) | wall (s) | steps |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+           << "| scene | reference E_s (GPa) | reference strength (MPa) | CPU (s) | steps | base E_s (GPa) | "
+              "base strength (MPa) | CPU (s) | steps |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
         for (const auto k : scenes) md << scene_ref_line(k);
         md << "\n";
 
         // at a glance: per knob and scene, the cheapest value within 1 % and within 5 %
         md << "## At a glance\n\n"
            << "Per knob, the fastest single-knob run whose E_s and strength errors both stay within 1 % (and 5 %), "
-              "with its speed-up over the base (wall time); \"base\" where no other value is both within the "
+              "with its speed-up over the base (CPU time); \"base\" where no other value is both within the "
               "tolerance and at least "
            << fmt::format("{:.0f}", 100 * (min_gain - 1))
            << " % faster. Float against double at its speed; particle size: the coarsest size within the tolerance "
@@ -1116,7 +1118,7 @@ int main(int argc, char** argv) {
         }
         md << "\n";
 
-        md << "## Error against wall time\n\n"
+        md << "## Error against CPU time\n\n"
            << "Each point is one run with one knob changed from the base (its label the knob's value), joined "
               "to the base run (the circle) of the same knob; the dashed lines are 1 % and 5 %, the crosses the "
               "verified recommended combinations (below). Particle size is plotted against the finest size, float "
@@ -1163,9 +1165,9 @@ int main(int argc, char** argv) {
         for (const auto& kn : knobs) {
             md << "## " << kn.title << "\n\n" << knob_text.at(kn.id) << "\n\n";
             const bool pair = kn.id == "precision";
-            md << "| scene | value | status | E_s (GPa) | error E_s | strength (MPa) | error strength | wall (s) | steps "
+            md << "| scene | value | status | E_s (GPa) | error E_s | strength (MPa) | error strength | CPU (s) | steps "
                   "| speed-up | broken bonds | energy residual |"
-               << (pair ? " float against double at its speed (E_s, strength; wall) |" : "") << "\n"
+               << (pair ? " float against double at its speed (E_s, strength; CPU time) |" : "") << "\n"
                << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |" << (pair ? " --- |" : "")
                << "\n";
             for (const auto& w : rows) {
@@ -1239,7 +1241,7 @@ int main(int argc, char** argv) {
            << "For each scene and tolerance: per knob (all but particle size, a modelling choice) the cheapest value "
               "whose own run kept both the E_s and the strength error within the tolerance. The cost of a time step "
               "fraction or a speed is its run's step count (they change the number of steps, not the work of one, "
-              "and the count has no timing noise); that of the other knobs is the wall time, and a value other than "
+              "and the count has no timing noise); that of the other knobs is the CPU time, and a value other than "
               "the base one is taken only where its run was at least "
            << fmt::format("{:.0f}", 100 * (min_gain - 1))
            << " % faster than the base run (beyond the timing noise; a knob that does not speed a run up stays at "
@@ -1250,7 +1252,7 @@ int main(int argc, char** argv) {
               "again (a refused combination drops float first). The errors and speed-up below are those measured on "
               "the final combination, at d = "
            << mm(base.d) << ".\n\n"
-           << "| scene | within | settings (changes from the base) | error E_s | error strength | wall (s) | steps | "
+           << "| scene | within | settings (changes from the base) | error E_s | error strength | CPU (s) | steps | "
               "speed-up | verified |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
         for (const auto& rec : recs) {
             const auto& t = rec.tries.back();
@@ -1302,7 +1304,7 @@ int main(int argc, char** argv) {
                               extra.empty() ? "" : " (and" + extra.substr(1) + ")");
         }
         md << "\nEvery combination tried, in order:\n\n"
-           << "| scene | within | try | settings | status | error E_s | error strength | wall (s) | speed-up | note |\n"
+           << "| scene | within | try | settings | status | error E_s | error strength | CPU (s) | speed-up | note |\n"
            << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
         for (const auto& rec : recs)
             for (std::size_t j = 0; j < rec.tries.size(); ++j) {

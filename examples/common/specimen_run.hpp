@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -56,6 +57,7 @@ struct report {
     std::string dt_rule;
     std::uint64_t steps = 0;
     double simulated = 0.0, wall = 0.0;
+    double cpu = 0.0; ///< s of this process's CPU time over the run (one thread: the wall time less other work's)
     floe::measure::test_outcome outcome;
     floe::measure::test_result other; ///< E_s from the other deformation measure
     std::size_t broken = 0;
@@ -126,9 +128,11 @@ report run_with(params in, Dim dim, Progress&& progress) {
     sim.set_local_damping(in.local_damping);
 
     const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();
     r.outcome = floe::measure::run_specimen_test(sim, r.specimen, in.test,
                                                  [&](double t, double load) { progress(t, load, sim.breaks().size()); });
     r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.cpu = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     r.steps = sim.step_count();
     r.simulated = sim.time();
     r.broken = sim.breaks().size();
