@@ -591,6 +591,37 @@ public:
         return e;
     }
 
+    /// The whole state in a fixed order, for checkpoints (`floe::io::save_checkpoint`,
+    /// io/checkpoint.hpp): particles, materials, laws, bonds and break records, the neighbour
+    /// list with the contacts' tangential springs, the forces of the last evaluation, time,
+    /// step and time step, the guard, local damping and the energy ledger. Not kept: the
+    /// thread count (a setting of the machine; results do not depend on it) and scratch that
+    /// the next step rebuilds.
+    template <class Archive>
+    void serialize(Archive& ar) {
+        ar(store_)(contact_)(bond_)(nl_)(moduli_)(xi_)(bonds_)(breaks_)(skip_)(contact_between_bonded_);
+        ar(gravity_)(has_gravity_)(skin_)(skin_set_)(forces_valid_)(dt_)(time_)(time_offset_)(steps_)(step_base_);
+        ar(touching_)(guard_every_)(local_damping_)(dt_check_)(scene_changed_);
+        ar(ledger_)(memory_)(parts_)(power_prev_)(ledger_started_);
+        if constexpr (Archive::loading) {
+            const std::size_t n = store_.size(), pairs = nl_.pair_count();
+            const std::size_t mats = store_.materials().size();
+            bool ok = moduli_.size() == mats * mats && (skip_.empty() || skip_.size() == pairs);
+            for (const auto& c : xi_) ok = ok && c.size() == pairs;
+            if constexpr (tracks_energy)
+                ok = ok && (memory_.fd.empty() || (memory_.fd.size() == pairs && memory_.spring.size() == pairs));
+            for (const std::uint32_t j : bonds_.second()) ok = ok && j < n;
+            if (!ok) ar.fail("corrupt: the simulation's fields disagree");
+            // per-thread orders and shares: rebuilt by the next threaded step
+            bond_incidence_ = {};
+            contact_incidence_ = {};
+            incidence_builds_ = std::numeric_limits<std::size_t>::max();
+#ifdef _OPENMP
+            split_.clear();
+#endif
+        }
+    }
+
 private:
     /// Time at the end of step n under the current dt: counted from the last change of dt, so
     /// the clock does not accumulate round-off step by step.

@@ -49,6 +49,11 @@ struct contact_memory {
         move(fd);
         move(spring);
     }
+    /// For checkpoints (io/checkpoint.hpp).
+    template <class Archive>
+    void serialize(Archive& ar) {
+        ar(ft)(fd)(spring);
+    }
     void clear(std::size_t n) {
         for (auto& v : ft) v.assign(n, S(0));
         fd.assign(n, S(0));

@@ -38,6 +38,13 @@ public:
         const double now = mean_height(p, far_) - mean_height(p, near_);
         return bending_ ? now - initial_ : initial_ - now;
     }
+    /// A gauge whose start was read earlier (`initial()`), for a resumed run.
+    specimen_gauge(const scene::specimen& s, double initial)
+        : bending_(s.spec.kind == scene::test_kind::bending), near_(s.gauge_near), far_(s.gauge_far), initial_(initial) {
+        if (near_.empty() || far_.empty()) throw invalid_argument("specimen has no gauge particles");
+    }
+    /// The start's reading: far minus near mean height, m.
+    [[nodiscard]] double initial() const noexcept { return initial_; }
     /// Initial gauge length, m (compression: distance of the gauge rows).
     [[nodiscard]] double length() const noexcept { return initial_ < 0 ? -initial_ : initial_; }
 

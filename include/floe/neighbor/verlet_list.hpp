@@ -153,6 +153,22 @@ public:
     [[nodiscard]] std::size_t builds() const noexcept { return builds_; }
     [[nodiscard]] const cell_list<S, D>& cells() const noexcept { return cells_; }
 
+    /// The list and what its next update compares with, for checkpoints (io/checkpoint.hpp):
+    /// a resumed run rebuilds it at the same steps as the run that wrote it. The cell grid is
+    /// scratch of a build and is not kept.
+    template <class Archive>
+    void serialize(Archive& ar) {
+        ar(skin_)(valid_)(built_)(ref_n_)(builds_)(ref_)(offsets_)(partners_)(old_offsets_)(old_partners_)(previous_);
+        if constexpr (Archive::loading) {
+            bool ok = !built_ || offsets_.size() == ref_n_ + 1;
+            for (const auto& r : ref_) ok = ok && (!built_ || r.size() == ref_n_);
+            ok = ok && (offsets_.empty() || (offsets_.front() == 0 && offsets_.back() == partners_.size()));
+            for (std::size_t i = 0; ok && i + 1 < offsets_.size(); ++i) ok = offsets_[i] <= offsets_[i + 1];
+            for (const std::uint32_t j : partners_) ok = ok && j < ref_n_;
+            if (!ok) ar.fail("corrupt: the neighbour list is inconsistent");
+        }
+    }
+
 private:
     /// Every pair closer than the cut-off into pair_lo_ / pair_hi_ (smaller index first), in
     /// no particular order.

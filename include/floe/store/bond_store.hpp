@@ -146,6 +146,28 @@ public:
         apply(slot_);
     }
 
+    /// Every field in a fixed order, for checkpoints (io/checkpoint.hpp); loading fails
+    /// (`ar.fail`) when the fields disagree in length (the simulation checks the indices).
+    template <class Archive>
+    void serialize(Archive& ar) {
+        ar(i_)(j_)(kn_a_)(kt_a_)(kn_i_)(kt_j_)(area_)(bend_mod_)(polar_mod_)(sigma_max_)(tau_max_)(fn_)(ft_)(m_)(axis_);
+        ar(alive_)(slot_)(intact_);
+        if constexpr (Archive::loading) {
+            const std::size_t n = i_.size();
+            bool same = j_.size() == n && alive_.size() == n && slot_.size() == n;
+            for (const auto* v : {&kn_a_, &kt_a_, &kn_i_, &kt_j_, &area_, &bend_mod_, &polar_mod_, &sigma_max_, &tau_max_, &fn_})
+                same = same && v->size() == n;
+            for (const auto& v : ft_) same = same && v.size() == n;
+            for (const auto& v : m_) same = same && v.size() == n;
+            for (const auto& v : axis_) same = same && v.size() == n;
+            std::size_t alive = 0;
+            for (std::size_t b = 0; same && b < n; ++b) {
+                same = i_[b] < j_[b];
+                alive += alive_[b] != 0;
+            }
+            if (!same || alive != intact_) ar.fail("corrupt: the bond fields disagree");
+        }
+    }
 private:
     std::vector<std::uint32_t> i_, j_;
     std::vector<S> kn_a_, kt_a_, kn_i_, kt_j_, area_, bend_mod_, polar_mod_, sigma_max_, tau_max_;

@@ -212,6 +212,26 @@ public:
         for (std::size_t n = 0; n < id_.size(); ++n) index_of_[id_[n]] = static_cast<std::uint32_t>(n);
     }
 
+    /// Every field in a fixed order, for checkpoints (io/checkpoint.hpp). Loading throws
+    /// `floe::io`'s reader error (through `ar.fail`) when the fields disagree in length.
+    template <class Archive>
+    void serialize(Archive& ar) {
+        ar(dim_)(x_)(v_)(f_)(w_)(t_)(q_)(radius_)(mass_)(inertia_)(inv_mass_)(inv_inertia_);
+        ar(material_)(motion_)(id_)(index_of_)(materials_);
+        if constexpr (Archive::loading) {
+            const std::size_t n = radius_.size();
+            bool same = mass_.size() == n && inertia_.size() == n && inv_mass_.size() == n &&
+                        inv_inertia_.size() == n && material_.size() == n && motion_.size() == n &&
+                        id_.size() == n && index_of_.size() >= n;
+            for (const auto* c : {&x_, &v_, &f_}) for (const auto& a : *c) same = same && a.size() == n;
+            for (const auto* c : {&w_, &t_}) for (const auto& a : *c) same = same && a.size() == n;
+            for (const auto& a : q_) same = same && a.size() == n;
+            for (std::size_t i = 0; same && i < n; ++i)
+                same = material_[i] < materials_.size() && id_[i] < index_of_.size() && index_of_[id_[i]] == i;
+            if (!same) ar.fail("corrupt: the particle fields disagree");
+        }
+    }
+
 private:
     template <int N, class Arr>
     static Eigen::Matrix<S, N, 1> gather(const Arr& a, std::size_t i) noexcept {
