@@ -25,6 +25,13 @@ struct break_record {
     double sigma;                   ///< sigma_max at break, Pa
     double tau;                     ///< tau_max at break, Pa
     std::array<double, 3> position; ///< bond centre, m (z = 0 in 2D)
+
+    /// Field by field, for checkpoints (io/checkpoint.hpp): the padding after `mode` is not
+    /// state, and its bytes are not kept.
+    template <class Archive>
+    void serialize(Archive& ar) {
+        ar(time)(step)(first)(second)(mode)(sigma)(tau)(position);
+    }
 };
 
 } // namespace floe::bond

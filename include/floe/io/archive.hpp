@@ -10,7 +10,10 @@
 ///     copyable;
 ///   - std::array<T, N> and fixed-size Eigen matrices: their elements;
 ///   - std::string: its length and its characters;
-///   - any other trivially copyable type (numbers, enums, plain structs): its bytes.
+///   - any other trivially copyable type (numbers, enums, plain structs without padding): its
+///     bytes; an empty type: nothing. A struct with padding has a `serialize` member, so that
+///     its indeterminate padding bytes never reach the file (a checkpoint of the same state is
+///     then the same bytes).
 /// Bytes are written in the machine's own order: a checkpoint restarts a run on the machine
 /// and build that wrote it (the file header records the byte order, and a reader on another
 /// order refuses it). `byte_reader` checks every length against the bytes left, so a
@@ -83,7 +86,7 @@ public:
         } else if constexpr (std::is_same_v<T, std::string>) {
             write_length(v.size());
             raw(v.data(), v.size());
-        } else {
+        } else if constexpr (!std::is_empty_v<T>) { // an empty policy has no state
             static_assert(std::is_trivially_copyable_v<T>, "byte_writer: give the type a serialize(Archive&) member");
             raw(&v, sizeof(T));
         }
@@ -134,7 +137,7 @@ public:
         } else if constexpr (std::is_same_v<T, std::string>) {
             v.resize(read_length(1));
             raw(v.data(), v.size());
-        } else {
+        } else if constexpr (!std::is_empty_v<T>) {
             static_assert(std::is_trivially_copyable_v<T>, "byte_reader: give the type a serialize(Archive&) member");
             raw(&v, sizeof(T));
         }
