@@ -5,6 +5,25 @@ project(floe
   DESCRIPTION "Header-only bonded-particle DEM library"
   LANGUAGES CXX)
 
+# include/floe/version.hpp must carry the version given to project() above, in
+# its three numbers and in version_string: a release cannot ship headers that
+# report another version than its package files.
+file(STRINGS "${PROJECT_SOURCE_DIR}/include/floe/version.hpp" floe_version_lines
+  REGEX "^inline constexpr .* version_(major|minor|patch|string) = ")
+set(floe_header_version "")
+foreach(part IN ITEMS major minor patch)
+  string(REGEX MATCH "version_${part} = ([0-9]+)" floe_match "${floe_version_lines}")
+  list(APPEND floe_header_version "${CMAKE_MATCH_1}")
+endforeach()
+list(JOIN floe_header_version "." floe_header_version)
+string(REGEX MATCH "version_string = \"([^\"]*)\"" floe_match "${floe_version_lines}")
+if(NOT floe_header_version STREQUAL PROJECT_VERSION OR NOT CMAKE_MATCH_1 STREQUAL PROJECT_VERSION)
+  message(FATAL_ERROR "include/floe/version.hpp says ${floe_header_version} (version_string "
+    "\"${CMAKE_MATCH_1}\") but project(floe VERSION ${PROJECT_VERSION}); update one to match the other")
+endif()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  "${PROJECT_SOURCE_DIR}/include/floe/version.hpp")
+
 # Developer targets and install rules default to ON only for a top-level
 # build, so a parent project that uses add_subdirectory() gets just the
 # library target unless it asks for more.
@@ -12,6 +31,7 @@ option(FLOE_BUILD_TESTS "Build the floe test suite" ${PROJECT_IS_TOP_LEVEL})
 option(FLOE_BUILD_EXAMPLES "Build the floe examples" ${PROJECT_IS_TOP_LEVEL})
 option(FLOE_BUILD_BENCH "Build the floe benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(FLOE_INSTALL "Generate the floe install and package rules" ${PROJECT_IS_TOP_LEVEL})
+option(FLOE_BUILD_DOCS "Add the docs target (Doxygen API reference), when Doxygen is found" ${PROJECT_IS_TOP_LEVEL})
 option(FLOE_OPENMP "Link floe::floe against OpenMP, so simulations can run on several threads" OFF)
 option(FLOE_DEV_OPENMP "Use OpenMP (when found) in floe's own tests, examples and benchmarks" ON)
 option(FLOE_WARNINGS_AS_ERRORS "Treat warnings as errors in floe's own tests, examples and benchmarks" OFF)
@@ -93,4 +113,31 @@ endif()
 
 if(FLOE_BUILD_BENCH AND EXISTS "${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt")
   add_subdirectory(bench)
+endif()
+
+# --- API reference ------------------------------------------------------------
+# `cmake --build <build> --target docs` runs Doxygen over the public headers
+# (docs/Doxyfile.in) into <build>/docs/api/html. Not part of ALL; a doc comment
+# that Doxygen warns about fails the target, and ctest's docs.build runs it.
+if(FLOE_BUILD_DOCS)
+  find_package(Doxygen)
+  if(DOXYGEN_FOUND)
+    set(FLOE_DOCS_DIR "${PROJECT_BINARY_DIR}/docs/api")
+    configure_file(docs/Doxyfile.in "${PROJECT_BINARY_DIR}/docs/Doxyfile" @ONLY)
+    add_custom_target(docs
+      # from scratch, so pages of removed entities do not linger
+      COMMAND "${CMAKE_COMMAND}" -E rm -rf "${FLOE_DOCS_DIR}"
+      COMMAND "${CMAKE_COMMAND}" -E make_directory "${FLOE_DOCS_DIR}"
+      COMMAND Doxygen::doxygen "${PROJECT_BINARY_DIR}/docs/Doxyfile"
+      WORKING_DIRECTORY "${PROJECT_BINARY_DIR}/docs"
+      COMMENT "Doxygen: API reference in ${FLOE_DOCS_DIR}/html"
+      VERBATIM)
+    if(FLOE_BUILD_TESTS)
+      add_test(NAME docs.build
+        COMMAND "${CMAKE_COMMAND}" --build "${PROJECT_BINARY_DIR}" --target docs --config "$<CONFIG>")
+      set_tests_properties(docs.build PROPERTIES LABELS docs)
+    endif()
+  else()
+    message(STATUS "floe: Doxygen not found; no docs target")
+  endif()
 endif()
