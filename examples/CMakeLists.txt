@@ -13,9 +13,12 @@ foreach(source IN LISTS floe_example_sources)
 endforeach()
 
 find_package(Threads REQUIRED)
+# nlohmann_json reads the specimen examples' --config files (common/config_file.hpp); floe::floe
+# itself does not depend on it.
+find_package(nlohmann_json 3 REQUIRED)
 foreach(source IN LISTS floe_example_sources)
   get_filename_component(name "${source}" NAME_WLE)
-  target_link_libraries(floe_example_${name} PRIVATE Threads::Threads)
+  target_link_libraries(floe_example_${name} PRIVATE Threads::Threads nlohmann_json::nlohmann_json)
 endforeach()
 
 # Bad input ends with one "error: ..." line and exit code 2 (DESIGN section 8).
@@ -39,7 +42,10 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
     "fractional_threads|--threads,1.5"
     "negative_threads|--threads,-1"
     "local_damping_one|--local-damping,1"
-    "negative_dt_factor|--dt,auto,--dt-factor,-0.5")
+    "negative_dt_factor|--dt,auto,--dt-factor,-0.5"
+    "zero_every|--every,0"
+    "fractional_every|--every,1.5"
+    "missing_restart|--restart,no-such.ckpt")
   foreach(example three_point_bending uniaxial_compression)
     foreach(case IN LISTS floe_bad_inputs)
       string(FIND "${case}" "|" bar)
@@ -62,6 +68,18 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
               -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
     set_tests_properties(example.${example}.unstable_run PROPERTIES LABELS "examples;stability")
   endforeach()
+  # stopped by a signal (exit 130) and resumed from the checkpoint: the same curve and break
+  # log, byte for byte; damaged checkpoints refused with exit 2
+  foreach(case "three_point_bending|INT|0.02" "uniaxial_compression|TERM|0.1")
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 example)
+    list(GET parts 1 signal)
+    list(GET parts 2 speed)
+    add_test(NAME example.${example}.restart_after_sig${signal}
+      COMMAND "${PROJECT_SOURCE_DIR}/tests/examples/restart.sh" "$<TARGET_FILE:floe_example_${example}>"
+              "${CMAKE_CURRENT_BINARY_DIR}/restart_${example}" ${signal} --d 0.01 --speed ${speed})
+    set_tests_properties(example.${example}.restart_after_sig${signal} PROPERTIES LABELS examples TIMEOUT 300)
+  endforeach()
   foreach(case "restitution|0|--e,0.5" "bad_restitution|2|--e,1.5" "unknown_option|2|--x,1")
     string(REPLACE "|" ";" parts "${case}")
     list(GET parts 0 what)
@@ -72,4 +90,23 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
               -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
     set_tests_properties(example.collision.${what} PROPERTIES LABELS examples)
   endforeach()
+endif()
+
+# Crack-pattern PNG snapshots and the load curve, drawn by gnuplot (common/snapshots.hpp): a
+# fast bending run renders them and checks the files. Without gnuplot the program is still built.
+if(FLOE_BUILD_TESTS)
+  add_executable(floe_snapshots_render "${PROJECT_SOURCE_DIR}/tests/examples/snapshots_render.cpp")
+  target_include_directories(floe_snapshots_render PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(floe_snapshots_render PRIVATE floe::floe floe_warnings)
+  set_target_properties(floe_snapshots_render PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/examples")
+  find_program(FLOE_GNUPLOT_EXECUTABLE gnuplot)
+  if(FLOE_GNUPLOT_EXECUTABLE)
+    add_test(NAME example.snapshots.render
+      COMMAND floe_snapshots_render "${CMAKE_CURRENT_BINARY_DIR}/snapshots")
+    set_tests_properties(example.snapshots.render PROPERTIES
+      LABELS examples
+      ENVIRONMENT "FLOE_GNUPLOT=${FLOE_GNUPLOT_EXECUTABLE}")
+  else()
+    message(STATUS "floe: gnuplot not found; skipping the test example.snapshots.render")
+  endif()
 endif()

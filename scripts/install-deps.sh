@@ -11,8 +11,11 @@ packages=(
   libeigen3-dev
   libfmt-dev
   doctest-dev
+  nlohmann-json3-dev
   libbenchmark-dev
   gnuplot-nox
+  python3-vtk9
+  doxygen
   git
   ca-certificates
 )

@@ -1,4 +1,6 @@
 find_package(doctest 2.4 REQUIRED)
+# For tests/examples/: the examples' --config reader (examples/common/config_file.hpp).
+find_package(nlohmann_json 3 REQUIRED)
 # doctestConfig.cmake appends its own directory to CMAKE_MODULE_PATH, which is
 # what lets include(doctest) find doctest.cmake (doctest_discover_tests).
 include(doctest)
@@ -22,7 +24,8 @@ if(floe_test_sources)
 
   add_executable(floe_tests ${floe_test_sources})
   target_link_libraries(floe_tests PRIVATE
-    floe_doctest_main floe::floe doctest::doctest floe_warnings floe_dev_openmp)
+    floe_doctest_main floe::floe doctest::doctest floe_warnings floe_dev_openmp
+    nlohmann_json::nlohmann_json)
 
   # Discovery runs floe_tests --list-test-cases after each build. ADD_LABELS
   # (supported by doctest.cmake since 2.4.7, present in Debian's 2.4.9) then
@@ -88,3 +91,55 @@ add_test(NAME package.add_subdirectory
           ${floe_consumer_args}
           -P "${floe_consumer_script}")
 set_tests_properties(package.add_subdirectory PROPERTIES LABELS package)
+
+# FetchContent on the local source tree; the consumer also checks that the
+# headers report the version this project() declares.
+add_test(NAME package.fetch_content
+  COMMAND "${CMAKE_COMMAND}"
+          "-DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package/fetch_content"
+          "-DBINARY_DIR=${floe_consumer_work}/fetch_content"
+          "-DFLOE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+          "-DFLOE_EXPECTED_VERSION=${PROJECT_VERSION}"
+          ${floe_consumer_args}
+          -P "${floe_consumer_script}")
+set_tests_properties(package.fetch_content PROPERTIES LABELS package)
+
+# --- VTK output read back by VTK's own reader ---------------------------------
+# floe_vtk_write (io/vtk_write.cpp) writes a small series and the values it
+# expects; io/vtk_readback.py reads the files with vtkXMLPolyDataReader. The
+# test needs a Python with the vtk module (Debian: python3-vtk9, for
+# /usr/bin/python3; or FLOE_VTK_PYTHON); without one it is left out.
+add_executable(floe_vtk_write io/vtk_write.cpp)
+target_link_libraries(floe_vtk_write PRIVATE floe::floe floe_warnings)
+set(FLOE_VTK_PYTHON "" CACHE FILEPATH "Python interpreter with the vtk module, for io.vtk_readback (empty: search)")
+if(FLOE_VTK_PYTHON)
+  set(floe_vtk_candidates "${FLOE_VTK_PYTHON}")
+else()
+  set(floe_vtk_candidates /usr/bin/python3)
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  if(Python3_Interpreter_FOUND)
+    list(APPEND floe_vtk_candidates "${Python3_EXECUTABLE}")
+  endif()
+endif()
+set(floe_vtk_python "")
+foreach(candidate IN LISTS floe_vtk_candidates)
+  if(NOT floe_vtk_python AND EXISTS "${candidate}")
+    execute_process(COMMAND "${candidate}" -c "import vtk"
+      RESULT_VARIABLE floe_vtk_import OUTPUT_QUIET ERROR_QUIET)
+    if(floe_vtk_import EQUAL 0)
+      set(floe_vtk_python "${candidate}")
+    endif()
+  endif()
+endforeach()
+if(floe_vtk_python)
+  add_test(NAME io.vtk_readback
+    COMMAND "${CMAKE_COMMAND}"
+            "-DWRITER=$<TARGET_FILE:floe_vtk_write>"
+            "-DPYTHON=${floe_vtk_python}"
+            "-DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/io/vtk_readback.py"
+            "-DWORK=${CMAKE_CURRENT_BINARY_DIR}/io_vtk_readback"
+            -P "${CMAKE_CURRENT_SOURCE_DIR}/io/vtk_readback.cmake")
+  set_tests_properties(io.vtk_readback PROPERTIES LABELS io)
+else()
+  message(STATUS "floe: no Python with the vtk module (Debian: python3-vtk9); io.vtk_readback skipped")
+endif()

@@ -4,10 +4,13 @@
 // Bad input ends with a one-line error and exit code 2; a run that blows up, with exit code 3.
 #pragma once
 
+#include "config_file.hpp"
 #include "guarded_main.hpp"
 #include "specimen_run.hpp"
 
 #include <floe/floe.hpp>
+#include <floe/io/break_log.hpp>
+#include <floe/io/checkpoint.hpp>
 #include <floe/io/csv.hpp>
 #include <floe/io/json.hpp>
 #include <floe/measure/specimen_test.hpp>
@@ -19,6 +22,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <map>
@@ -77,34 +81,69 @@ public:
             {"max-time", {"5", "simulated time limit, s"}},
             {"threads", {"0", "threads for the step (0: every core; results do not depend on it)"}},
             {"csv", {"", "write the load curve to this CSV file"}},
+            {"break-log", {"", "write every broken bond (time, step, ids, position, mode, stresses) to this CSV file"}},
+            {"vtk", {"", "write ParaView files (particles and bonds as .vtp, a .pvd series) into this directory"}},
+            {"png", {"", "render crack snapshots around failure and the load curve as PNG into this directory"}},
+            {"checkpoint", {"", "write the complete state to this file every --checkpoint-every samples"}},
+            {"restart", {"", "resume the run of this checkpoint (its options; outputs and --max-time may change)"}},
+            {"every", {"100", "samples (--sample s each) between VTK frames and between checkpoints"}},
+            {"vtk-every", {"0", "samples between VTK frames (0: --every)"}},
+            {"checkpoint-every", {"0", "samples between checkpoints (0: --every)"}},
+            {"config", {"", "read options from this JSON file (keys as the options); the command line overrides it"}},
             {"json", {"0", "print one JSON object with the results on stdout", true}},
             {"quiet", {"0", "no progress bar", true}},
             {"help", {"0", "this help", true}},
         };
+        for (const auto& [k, o] : o_) defaults_[k] = o.value;
     }
 
+    /// The command line, after the options of a `--restart` checkpoint and of a `--config`
+    /// file (in that order: each later source overrides the earlier).
     void parse(int argc, char** argv) {
-        for (int a = 1; a < argc; ++a) {
-            std::string_view arg = argv[a];
-            if (arg.substr(0, 2) != "--") throw usage_error(fmt::format("unexpected argument '{}' (options start with --)", arg));
-            std::string key(arg.substr(2));
-            std::string value;
-            if (const auto eq = key.find('='); eq != std::string::npos) {
-                value = key.substr(eq + 1);
-                key = key.substr(0, eq);
-            }
-            auto it = o_.find(key);
-            if (it == o_.end()) throw usage_error(fmt::format("unknown option --{} (see --help)", key));
-            if (it->second.flag) {
-                it->second.value = value.empty() ? "1" : value;
-                continue;
-            }
-            if (value.empty()) {
-                if (a + 1 >= argc) throw usage_error(fmt::format("option --{} needs a value", key));
-                value = argv[++a];
-            }
-            it->second.value = value;
+        const std::vector<std::string> args(argv + 1, argv + argc);
+        parse_tokens(args, "");
+        std::vector<std::string> tokens;
+        if (const std::string from = str("restart"); !from.empty()) {
+            restart_ = read_restart_note(from);
+            tokens = restart_;
         }
+        if (const std::string file = str("config"); !file.empty()) {
+            const auto more = config_tokens(file);
+            for (std::size_t k = 0; k + 1 < more.size(); k += 2) {
+                if (more[k] == "--config" || more[k] == "--restart")
+                    throw usage_error(fmt::format("in {}: {} belongs on the command line", file, more[k].substr(2)));
+                tokens.push_back(more[k] + "=" + more[k + 1]);
+            }
+        }
+        for (auto& [k, o] : o_) o.value = defaults_.at(k);
+        parse_tokens(tokens, str("config").empty() ? "" : "in " + str("config") + ": ");
+        parse_tokens(args, "");
+        // a restart continues the run it was written by: only outputs and the time limit change
+        for (const auto& t : restart_) {
+            const auto eq = t.find('=');
+            const std::string key = t.substr(2, eq - 2);
+            if (o_.at(key).value != t.substr(eq + 1))
+                throw usage_error(fmt::format("--{} is {} in the checkpoint {}; a restart continues that run, so "
+                                              "only its outputs, --threads and --max-time may change",
+                                              key, t.substr(eq + 1), str("restart")));
+        }
+    }
+
+    /// The options that define the run (all but outputs, threads and the time limit), as
+    /// "--key=value" tokens: what a checkpoint keeps for `--restart`.
+    [[nodiscard]] std::string run_note() const {
+        std::string note;
+        for (const auto& [k, o] : o_)
+            if (!is_output(k)) note += "--" + k + "=" + o.value + "\n";
+        return note;
+    }
+
+    /// Options that do not change the physics of a run.
+    [[nodiscard]] static bool is_output(const std::string& key) {
+        static const char* const keys[] = {"csv", "break-log", "vtk", "png", "checkpoint", "restart", "every",
+                                           "vtk-every", "checkpoint-every", "config", "json", "quiet", "help",
+                                           "threads", "max-time"};
+        return std::find(std::begin(keys), std::end(keys), key) != std::end(keys);
     }
 
     [[nodiscard]] std::string str(const std::string& key) const { return o_.at(key).value; }
@@ -129,8 +168,59 @@ public:
     [[nodiscard]] floe::scene::test_kind kind() const noexcept { return kind_; }
 
 private:
+    /// `--key value`, `--key=value` and bare flags; `where` prefixes errors (a config file).
+    void parse_tokens(const std::vector<std::string>& args, const std::string& where) {
+        for (std::size_t a = 0; a < args.size(); ++a) {
+            std::string_view arg = args[a];
+            if (arg.substr(0, 2) != "--")
+                throw usage_error(fmt::format("{}unexpected argument '{}' (options start with --)", where, arg));
+            std::string key(arg.substr(2));
+            std::string value;
+            const auto eq = key.find('=');
+            if (eq != std::string::npos) {
+                value = key.substr(eq + 1);
+                key = key.substr(0, eq);
+            }
+            auto it = o_.find(key);
+            if (it == o_.end()) throw usage_error(fmt::format("{}unknown option --{} (see --help)", where, key));
+            if (it->second.flag) {
+                it->second.value = value.empty() ? "1" : value;
+                continue;
+            }
+            if (eq == std::string::npos) {
+                if (a + 1 >= args.size()) throw usage_error(fmt::format("{}option --{} needs a value", where, key));
+                value = args[++a];
+            }
+            it->second.value = value;
+        }
+    }
+
+    /// The run options kept in a checkpoint (`run_note`), as tokens.
+    [[nodiscard]] std::vector<std::string> read_restart_note(const std::string& path) const {
+        const auto [signature, note] = floe::io::read_checkpoint_note(path);
+        std::vector<std::string> tokens;
+        std::size_t at = 0;
+        while (at < note.text.size()) {
+            const auto end = note.text.find('\n', at);
+            tokens.push_back(note.text.substr(at, end - at));
+            at = end == std::string::npos ? note.text.size() : end + 1;
+        }
+        for (const auto& t : tokens) {
+            const auto eq = t.find('=');
+            if (t.substr(0, 2) != "--" || eq == std::string::npos || !o_.contains(t.substr(2, eq - 2)) ||
+                is_output(t.substr(2, eq - 2)))
+                throw floe::io::checkpoint_error(fmt::format("checkpoint {} was not written by this example "
+                                                             "(its options: '{}')", path, t));
+        }
+        if (tokens.empty())
+            throw floe::io::checkpoint_error(fmt::format("checkpoint {} holds no options of this example", path));
+        return tokens;
+    }
+
     floe::scene::test_kind kind_;
     std::map<std::string, option> o_;
+    std::map<std::string, std::string> defaults_;
+    std::vector<std::string> restart_; ///< the options of the --restart checkpoint
 };
 
 /// The options as run parameters.
@@ -250,20 +340,68 @@ inline std::string to_json(const run::report& r) {
     return j.str();
 }
 
+/// Set by SIGINT and SIGTERM: the run stops after its current sample, writes a checkpoint and
+/// the curve so far, and the example exits with code 130.
+inline volatile std::sig_atomic_t stop_requested = 0;
+extern "C" inline void request_stop(int) { stop_requested = 1; }
+
+/// A whole number of samples from option `key` (0 allowed).
+inline std::size_t samples_option(const options& o, const std::string& key) {
+    const double v = o.num(key, false, true);
+    if (v != std::floor(v) || v > 1e12) throw usage_error(fmt::format("--{} must be a whole number of samples", key));
+    return std::size_t(v);
+}
+
+/// The run's outputs and its start from the options.
+inline run::outputs to_outputs(const options& o) {
+    run::outputs out;
+    out.checkpoint = o.str("checkpoint");
+    out.restart = o.str("restart");
+    const std::size_t every = samples_option(o, "every");
+    if (every == 0) throw usage_error("--every must be at least 1");
+    const std::size_t ck = samples_option(o, "checkpoint-every");
+    out.checkpoint_every = ck > 0 ? ck : every;
+    out.note = o.run_note();
+    out.vtk_dir = o.str("vtk");
+    const std::size_t vtk_every = samples_option(o, "vtk-every");
+    out.vtk_every = vtk_every > 0 ? vtk_every : every;
+    out.png_dir = o.str("png");
+    out.stop = &stop_requested;
+    return out;
+}
+
 /// Builds, runs and reports one specimen test.
 inline int run_and_report(const options& o) {
     const run::params p = to_params(o);
+    const run::outputs out = to_outputs(o);
     const bool bar = !o.flag("quiet") && isatty(fileno(stderr));
     int last = -1;
-    const auto r = run::run_specimen(p, [&](double t, double load, std::size_t broken) {
-        if (!bar) return;
-        const int pct = int(100.0 * std::min(1.0, t / p.test.max_time));
-        if (pct == last && broken == 0) return;
-        last = pct;
-        fmt::print(stderr, "\r t = {:8.4f} s  P = {:10.2f} N  broken {:6}", t, load, broken);
-    });
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
+    const auto r = run::run_specimen(
+        p,
+        [&](double t, double load, std::size_t broken) {
+            if (!bar) return;
+            const int pct = int(100.0 * std::min(1.0, t / p.test.max_time));
+            if (pct == last && broken == 0) return;
+            last = pct;
+            fmt::print(stderr, "\r t = {:8.4f} s  P = {:10.2f} N  broken {:6}", t, load, broken);
+        },
+        out);
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
     if (bar) fmt::print(stderr, "\n");
+    if (r.outcome.interrupted) {
+        // the curve so far: to --csv, or beside the checkpoint
+        const std::string csv = o.str("csv").empty() ? r.checkpoint_written + ".csv" : o.str("csv");
+        floe::io::write_curve_csv(csv, r.specimen, r.outcome.curve);
+        if (!o.str("break-log").empty()) floe::io::write_break_log_csv(o.str("break-log"), r.breaks);
+        fmt::print(stderr, "stopped at t = {:.6g} s (step {}): checkpoint {}, curve {}; resume with --restart {}\n",
+                   r.simulated, r.steps, r.checkpoint_written, csv, r.checkpoint_written);
+        return 130;
+    }
     if (!o.str("csv").empty()) floe::io::write_curve_csv(o.str("csv"), r.specimen, r.outcome.curve);
+    if (!o.str("break-log").empty()) floe::io::write_break_log_csv(o.str("break-log"), r.breaks);
     // what was run is written; the run itself failed, or gave no curve to measure
     std::string failure = r.outcome.error;
     if (failure.empty() && !(std::isfinite(r.outcome.result.modulus) && r.outcome.result.modulus > 0.0))

@@ -4,13 +4,22 @@
 // validation sweeps and the calibration.
 #pragma once
 
+#include "snapshots.hpp"
+
 #include <floe/floe.hpp>
+#include <floe/io/checkpoint.hpp>
+#include <floe/io/vtk.hpp>
+#include <floe/measure/particle_stress.hpp>
 #include <floe/measure/specimen_test.hpp>
 #include <floe/scene/specimen.hpp>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <ctime>
+#include <optional>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -48,6 +57,22 @@ struct params {
     }
 };
 
+/// What a run writes besides its results, and where it starts from. Intervals count load-curve
+/// samples (`params::test.sample_interval` of simulated time each).
+struct outputs {
+    std::string checkpoint;             ///< checkpoint file ("": none, except on a stop request)
+    std::size_t checkpoint_every = 0;   ///< samples between checkpoints (0: only on a stop request)
+    std::string interrupted_checkpoint = "interrupted.ckpt"; ///< where a stop request writes without `checkpoint`
+    std::string restart;                ///< checkpoint to resume from ("": a new run)
+    std::string note;                   ///< kept in each checkpoint (the options of the run)
+    std::string vtk_dir;                ///< ParaView series (io/vtk.hpp) into this directory ("": none)
+    std::size_t vtk_every = 100;        ///< samples between VTK frames
+    std::string png_dir;                ///< crack snapshots around failure and the load curve ("": none)
+    /// Set (by a signal handler) to ask the run to stop after its current sample, write a
+    /// checkpoint and return with `interrupted`.
+    const volatile std::sig_atomic_t* stop = nullptr;
+};
+
 /// What one run measured.
 struct report {
     params in;
@@ -63,6 +88,9 @@ struct report {
     std::size_t broken = 0;
     unsigned threads = 1;
     floe::energy_balance energy; ///< at the end of the run
+    std::vector<floe::bond::break_record> breaks; ///< every broken bond, in order
+    bool resumed = false;         ///< started from `outputs::restart`
+    std::string checkpoint_written; ///< the last checkpoint written ("": none)
 
     [[nodiscard]] double e_s_gauge() const {
         return in.test.modulus_from == floe::measure::deformation::gauge ? outcome.result.modulus : other.modulus;
@@ -76,7 +104,7 @@ struct report {
 /// examples use double and velocity Verlet; `trade_study` the others too). The energy ledger
 /// is on: its cost is within the noise of a run (docs/performance-notes.md).
 template <class Integ = floe::integrate::velocity_verlet, class Dim, class Progress>
-report run_with(params in, Dim dim, Progress&& progress) {
+report run_with(params in, Dim dim, Progress&& progress, const outputs& out = {}) {
     using model = floe::model<Dim, floe::contact::hertz, floe::bond::parallel_bond, Integ, floe::track_energy>;
     using S = typename Dim::scalar;
     in.fill_geometry();
@@ -127,15 +155,70 @@ report run_with(params in, Dim dim, Progress&& progress) {
     r.threads = sim.threads();
     sim.set_local_damping(in.local_damping);
 
+    floe::measure::test_state state;
+    if (!out.restart.empty()) {
+        floe::io::load_checkpoint(out.restart, sim, state); // keeps the thread count set above
+        r.resumed = true;
+    }
+    const bool bend = in.kind == floe::scene::test_kind::bending;
+    const std::string scene_title =
+        fmt::format("{}{}, d = {:g} mm, {:g} mm/s", bend ? "three-point bending" : "uniaxial compression",
+                    in.dim == 3 ? " (3D)" : "", 1e3 * in.d, 1e3 * in.speed);
+    std::optional<floe::io::vtk_series> vtk;
+    if (!out.vtk_dir.empty()) {
+        vtk.emplace(out.vtk_dir, bend ? "bending" : "compression");
+        if (r.resumed) vtk->resume(sim.time()); // continues the series the first part wrote
+        else vtk->write(sim);
+    }
+    snap::moments moments;
+    if (r.resumed) // the moments already passed (their pictures were taken before the stop)
+        for (const auto& c : state.curve) (void)moments.after_sample(c.time, c.load, c.broken);
+    const auto snapshot = [&](const std::string& tag) {
+        const auto& c = state.curve.back();
+        const auto stress = floe::measure::particle_stress(sim);
+        snap::write_snapshot(sim, stress, r.specimen, out.png_dir, tag,
+                             fmt::format("{}: {}, t = {:.4f} s, P = {:.0f} N, {} broken bonds", scene_title, tag,
+                                         c.time - state.t0, c.load, c.broken));
+    };
+    std::size_t samples = 0;
+    const auto save = [&](const std::string& path) {
+        floe::io::save_checkpoint(path, floe::io::checkpoint_note{out.note}, sim, state);
+        r.checkpoint_written = path;
+    };
+    const auto after_sample = [&](const auto&, const floe::measure::test_state&) {
+        ++samples;
+        if (!out.png_dir.empty()) {
+            const auto& c = state.curve.back();
+            for (const auto& tag : moments.after_sample(c.time, c.load, c.broken)) snapshot(tag);
+        }
+        if (vtk && samples % out.vtk_every == 0) vtk->write(sim);
+        if (out.stop != nullptr && *out.stop != 0) {
+            save(out.checkpoint.empty() ? out.interrupted_checkpoint : out.checkpoint);
+            return false;
+        }
+        if (!out.checkpoint.empty() && out.checkpoint_every > 0 && samples % out.checkpoint_every == 0)
+            save(out.checkpoint);
+        return true;
+    };
     const auto start = std::chrono::steady_clock::now();
     const std::clock_t cpu_start = std::clock();
-    r.outcome = floe::measure::run_specimen_test(sim, r.specimen, in.test,
-                                                 [&](double t, double load) { progress(t, load, sim.breaks().size()); });
+    r.outcome = floe::measure::run_specimen_test(
+        sim, r.specimen, in.test, state, [&](double t, double load) { progress(t, load, sim.breaks().size()); },
+        after_sample);
     r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     r.cpu = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+    if (!r.outcome.interrupted) {
+        if (vtk && samples % out.vtk_every != 0) vtk->write(sim); // the last state
+        if (!out.png_dir.empty() && !state.curve.empty()) {
+            if (!r.outcome.failed) snapshot("end"); // stopped at the time limit or by the guard
+            else if (const auto tag = moments.finished()) snapshot(*tag);
+            snap::write_load_curve(state.curve, out.png_dir, moments.marks(), scene_title);
+        }
+    }
     r.steps = sim.step_count();
     r.simulated = sim.time();
     r.broken = sim.breaks().size();
+    r.breaks = sim.breaks();
     r.energy = sim.energy();
     const auto other_measure = in.test.modulus_from == floe::measure::deformation::gauge
                                    ? floe::measure::deformation::tool
@@ -146,10 +229,10 @@ report run_with(params in, Dim dim, Progress&& progress) {
 
 /// Runs `in` in 2D (disks of the specimen's thickness) or 3D (HCP spheres).
 template <class Progress>
-report run_specimen(params in, Progress&& progress) {
+report run_specimen(params in, Progress&& progress, const outputs& out = {}) {
     in.fill_geometry();
-    if (in.dim == 2) return run_with(in, floe::disk2d<double>{in.thickness}, progress);
-    if (in.dim == 3) return run_with(in, floe::sphere3d<double>{}, progress);
+    if (in.dim == 2) return run_with(in, floe::disk2d<double>{in.thickness}, progress, out);
+    if (in.dim == 3) return run_with(in, floe::sphere3d<double>{}, progress, out);
     throw floe::invalid_argument("dimension must be 2 or 3, got " + std::to_string(in.dim));
 }
 
