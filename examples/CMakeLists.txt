@@ -68,6 +68,30 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
               -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
     set_tests_properties(example.${example}.unstable_run PROPERTIES LABELS "examples;stability")
   endforeach()
+  # --config files with bad content: one error line naming the file, exit 2
+  set(configs "${PROJECT_SOURCE_DIR}/tests/examples/configs")
+  foreach(case "unknown_key|unknown option --bogus" "invalid|invalid.json" "array_value|array_value.json"
+               "negative_d|--d must be positive")
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 what)
+    list(GET parts 1 match)
+    add_test(NAME example.three_point_bending.config_${what}
+      COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_three_point_bending>"
+              "-DARGS=--config,${configs}/${what}.json" -DEXPECT=2 "-DMATCH=${match}"
+              -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
+    set_tests_properties(example.three_point_bending.config_${what} PROPERTIES LABELS examples)
+  endforeach()
+  # the shipped example configs parse (--help then lists the options with the file's values)
+  foreach(case "three_point_bending|bending_d5" "uniaxial_compression|compression_fast")
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 example)
+    list(GET parts 1 file)
+    add_test(NAME example.${example}.config_${file}
+      COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_${example}>"
+              "-DARGS=--config,${CMAKE_CURRENT_SOURCE_DIR}/config/${file}.json,--help"
+              -DEXPECT=0 -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
+    set_tests_properties(example.${example}.config_${file} PROPERTIES LABELS examples)
+  endforeach()
   # stopped by a signal (exit 130) and resumed from the checkpoint: the same curve and break
   # log, byte for byte; damaged checkpoints refused with exit 2
   foreach(case "three_point_bending|INT|0.02" "uniaxial_compression|TERM|0.1")

@@ -107,7 +107,8 @@ public:
             restart_ = read_restart_note(from);
             tokens = restart_;
         }
-        if (const std::string file = str("config"); !file.empty()) {
+        const std::string file = str("config");
+        if (!file.empty()) {
             const auto more = config_tokens(file);
             for (std::size_t k = 0; k + 1 < more.size(); k += 2) {
                 if (more[k] == "--config" || more[k] == "--restart")
@@ -116,7 +117,7 @@ public:
             }
         }
         for (auto& [k, o] : o_) o.value = defaults_.at(k);
-        parse_tokens(tokens, str("config").empty() ? "" : "in " + str("config") + ": ");
+        parse_tokens(tokens, file.empty() ? "" : "in " + file + ": ");
         parse_tokens(args, "");
         // a restart continues the run it was written by: only outputs and the time limit change
         for (const auto& t : restart_) {

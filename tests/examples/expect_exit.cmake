@@ -1,6 +1,7 @@
 # Runs PROGRAM with ARGS (comma-separated, so ctest passes them as one word) and fails unless it exits with EXPECT and, for a non-zero
 # EXPECT, prints exactly one line on stderr that starts with "error: ". With FILE, that file must exist
-# afterwards and not be empty (what a failed run wrote before it stopped).
+# afterwards and not be empty (what a failed run wrote before it stopped). With MATCH, stderr must
+# contain that text.
 string(REPLACE "," ";" ARGS "${ARGS}")
 if(DEFINED FILE)
   file(REMOVE "${FILE}")
@@ -15,6 +16,12 @@ if(NOT EXPECT STREQUAL "0")
   list(LENGTH newlines lines)
   if(NOT lines EQUAL 1 OR NOT err MATCHES "^error: ")
     message(FATAL_ERROR "${PROGRAM} ${ARGS}: expected one 'error: ...' line on stderr, got:\n${err}")
+  endif()
+endif()
+if(DEFINED MATCH)
+  string(FIND "${err}" "${MATCH}" at)
+  if(at LESS 0)
+    message(FATAL_ERROR "${PROGRAM} ${ARGS}: expected '${MATCH}' on stderr, got:\n${err}")
   endif()
 endif()
 if(DEFINED FILE)
