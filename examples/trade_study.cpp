@@ -9,7 +9,8 @@
 //   trade_study [--quick] [--out docs] [--sizes 0.02,0.01,0.005,0.0025] [--reuse docs/trade-offs/runs.csv]
 // --quick leaves out d = 2.5 mm (the size errors are then against d = 5 mm): about 40 min on one
 // core, the full study about two hours. --reuse rewrites the page from an earlier study's CSV
-// without running anything (runs it lacks are run). The page ends with extra_sections(): the
+// without running anything (runs it lacks are run). Each run is also appended to
+// trade-offs/runs.journal.csv as it ends: a study cut short goes on with --reuse of that file. The page ends with extra_sections(): the
 // markdown files given with --append (scripts/trade_study.sh: "Stability at the extremes").
 #include "common/guarded_main.hpp"
 #include "common/specimen_run.hpp"
@@ -202,6 +203,7 @@ public:
             r.repeats = reps;
         }
         const auto& out = done_.emplace(id, r).first->second;
+        if (on_run) on_run(k, s, out);
         if (out.ok())
             fmt::print(stderr, "      E_s = {:.4g} GPa, {} = {:.4g} MPa, {} steps, {:.2f} s CPU{} ({:.0f} s so far)\n",
                        out.e_s / 1e9, strength_name(k), out.strength / 1e6, out.steps, out.wall,
@@ -234,6 +236,8 @@ public:
     [[nodiscard]] double elapsed() const noexcept { return elapsed_; }
     static constexpr double short_run = 3.0;
     static constexpr int max_repeats = 200;
+    /// Called after each run done here (the journal).
+    std::function<void(test_kind, const setting&, const outcome&)> on_run;
 
 private:
     study_options o_;
@@ -621,6 +625,25 @@ int main(int argc, char** argv) {
             for (const auto& [k, s, r] : read_runs(reuse)) runs.preload(k, s, r);
             fmt::print(stderr, "read {} runs from {}\n", runs.size(), reuse);
         }
+        // the journal: each run as it ends, in the columns --reuse reads, so that a study cut
+        // short is resumed with `--reuse <out>/trade-offs/runs.journal.csv`
+        const std::filesystem::path journal = dir / "runs.journal.csv";
+        const bool continues = !reuse.empty() && std::filesystem::exists(journal) &&
+                               std::filesystem::equivalent(std::filesystem::path(reuse), journal);
+        if (!continues) {
+            std::ofstream j(journal, std::ios::trunc);
+            j << "scene,dt_factor,speed,d,scalar,integrator,local_damping,contact_bonded,status,E_s,strength,cpu_s,"
+                 "steps,dt,dt_critical,broken_bonds,energy_residual_pct,particles,bonds,timed_runs\n";
+        }
+        runs.on_run = [&journal](test_kind k, const setting& s, const outcome& r) {
+            std::ofstream j(journal, std::ios::app);
+            const auto full = [](double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : std::string(); };
+            j << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", scene_name(k), s.dt_factor,
+                             s.speed, s.d, s.single ? "float" : "double",
+                             s.euler ? "symplectic_euler" : "velocity_verlet", s.alpha, s.contacts ? 1 : 0,
+                             csv_quote(r.status), full(r.e_s), full(r.strength), full(r.wall), r.steps, full(r.dt),
+                             full(r.dt_critical), r.broken, full(r.residual), r.particles, r.bonds, r.repeats);
+        };
         {
             std::map<std::string, int> distinct;
             for (const auto k : scenes)
