@@ -876,8 +876,8 @@ int main(int argc, char** argv) {
                                    scene_name(k), knob, csv_quote(value), s.dt_factor, s.speed, s.d,
                                    s.single ? "float" : "double", s.euler ? "symplectic_euler" : "velocity_verlet",
                                    s.alpha, s.contacts ? 1 : 0, csv_quote(r.status), full(r.e_s), full(r.strength),
-                                   num(ee), num(ef), num(pe), num(pf), num(r.wall), r.steps, full(r.dt),
-                                   full(r.dt_critical), num(su), r.broken, num(r.residual), r.particles, r.bonds,
+                                   num(ee), num(ef), num(pe), num(pf), full(r.wall), r.steps, full(r.dt),
+                                   full(r.dt_critical), num(su), r.broken, full(r.residual), r.particles, r.bonds,
                                    r.repeats);
             };
             for (const auto k : scenes) {
@@ -1053,8 +1053,9 @@ int main(int argc, char** argv) {
               "numerical error, so each size is compared with the finest size run ("
            << mm(sizes.back()) << (quick ? ", `--quick`" : "")
            << ") at the base setting, and its row says how far the model at that size is from the finest model.\n\n"
-           << fmt::format("Every run uses one thread{} and the runs go one after the other; the machine has two "
-                          "cores, and a run's time is its process's CPU time (std::clock): that leaves out the time it "
+           << fmt::format("Every run uses one thread{}, and the runs of a scene go one after the other (the two "
+                          "scenes may run side by side, one `--scene` process each, their runs.journal.csv files "
+                          "joined for `--reuse`); the machine has two cores, and a run's time is its process's CPU time (std::clock): that leaves out the time it "
                           "waited while other work ran, not the slow-down of sharing caches and memory bandwidth "
                           "with it, so times carry noise ({}). Speed-up is the "
                           "base run's CPU time over the run's. The energy residual is the ledger's |work in - stored "
