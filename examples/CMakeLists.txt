@@ -104,6 +104,14 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
               "${CMAKE_CURRENT_BINARY_DIR}/restart_${example}" ${signal} --d 0.01 --speed ${speed})
     set_tests_properties(example.${example}.restart_after_sig${signal} PROPERTIES LABELS examples TIMEOUT 300)
   endforeach()
+  # the committed trade-off study is rewritten from its runs.csv with every digit kept
+  if(TARGET floe_example_trade_study)
+    add_test(NAME example.trade_study.reuse
+      COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_trade_study>"
+              "-DDOCS=${PROJECT_SOURCE_DIR}/docs" "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/trade_study_reuse"
+              -P "${PROJECT_SOURCE_DIR}/tests/examples/trade_study_reuse.cmake")
+    set_tests_properties(example.trade_study.reuse PROPERTIES LABELS examples)
+  endif()
   foreach(case "restitution|0|--e,0.5" "bad_restitution|2|--e,1.5" "unknown_option|2|--x,1")
     string(REPLACE "|" ";" parts "${case}")
     list(GET parts 0 what)
