@@ -334,8 +334,8 @@ inline std::string to_json(const run::report& r) {
         .add("E_s_tool", r.e_s_tool())
         .add("points_A_B", fmt::format("{:.0f}% and {:.0f}% of P_max", 100 * res.point_a, 100 * res.point_b))
         .add("broken_bonds", r.broken)
-        .add("broken_in_tension", floe::io::break_counts(r.breaks).tension)
-        .add("broken_in_shear", floe::io::break_counts(r.breaks).shear)
+        .add("broken_in_tension", r.modes.tension)
+        .add("broken_in_shear", r.modes.shear)
         .add("first_break_time", r.outcome.first_break)
         .add("local_damping", r.in.local_damping)
         .raw("energy", energy_json(r.energy).str())
@@ -435,9 +435,8 @@ inline int run_and_report(const options& o) {
                "from the {}: {:.4g} GPa)\n",
                res.modulus / 1e9, res.modulus / p.e_b, gauge ? "specimen gauge" : "tool travel", 100 * res.point_a,
                100 * res.point_b, gauge ? "tool travel" : "specimen gauge", r.other.modulus / 1e9);
-    const floe::io::break_counts modes(r.breaks);
-    fmt::print("broken bonds: {} ({} in tension, {} in shear), first at t = {:.4f} s{}\n", r.broken, modes.tension,
-               modes.shear, r.outcome.first_break, r.outcome.failed ? "" : " (no failure before --max-time)");
+    fmt::print("broken bonds: {} ({} in tension, {} in shear), first at t = {:.4f} s{}\n", r.broken, r.modes.tension,
+               r.modes.shear, r.outcome.first_break, r.outcome.failed ? "" : " (no failure before --max-time)");
     const auto& e = r.energy;
     fmt::print("energy: work in {:.4g} J = stored {:.4g} (kinetic {:.3g}, bonds {:.3g}, contacts {:.3g}) + dissipated "
                "{:.4g} (damping {:.3g}, friction {:.3g}, broken bonds {:.3g}, local {:.3g}); balance off by {:.2f}%\n",

@@ -7,6 +7,7 @@
 #include "snapshots.hpp"
 
 #include <floe/floe.hpp>
+#include <floe/io/break_log.hpp>
 #include <floe/io/checkpoint.hpp>
 #include <floe/io/vtk.hpp>
 #include <floe/measure/particle_stress.hpp>
@@ -86,6 +87,7 @@ struct report {
     floe::measure::test_outcome outcome;
     floe::measure::test_result other; ///< E_s from the other deformation measure
     std::size_t broken = 0;
+    floe::io::break_counts modes; ///< of `broken`: how many in tension, how many in shear
     unsigned threads = 1;
     floe::energy_balance energy; ///< at the end of the run
     std::vector<floe::bond::break_record> breaks; ///< every broken bond, in order
@@ -219,6 +221,7 @@ report run_with(params in, Dim dim, Progress&& progress, const outputs& out = {}
     r.simulated = sim.time();
     r.broken = sim.breaks().size();
     r.breaks = sim.breaks();
+    r.modes = floe::io::break_counts(r.breaks);
     r.energy = sim.energy();
     const auto other_measure = in.test.modulus_from == floe::measure::deformation::gauge
                                    ? floe::measure::deformation::tool
