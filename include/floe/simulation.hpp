@@ -268,7 +268,8 @@ public:
     /// scene's largest |x| lie more than 1e-3 of the smallest radius apart (overlaps and bond
     /// stretches would be a few spacings), or where a driven particle's step |v_k| dt is less
     /// than 100 spacings at its position (each step rounds its motion by up to half a spacing,
-    /// so the drive would run more than 0.5 % off its speed, or stand still). Called by
+    /// so the drive would run more than 0.5 % off its speed, or stand still), or more than half
+    /// its radius (the guard's limit, `check`: the drive is too fast for the step). Called by
     /// `set_time_step` (unless forced); double passes both tests in any scene of a sane size.
     void check_resolution(double dt) const {
         if (store_.empty()) return;
@@ -294,6 +295,16 @@ public:
                 for (int k = 0; k < D; ++k) fastest = std::max(fastest, std::abs(double(store_.v(k)[i])) * dt);
         for (std::size_t i = 0; i < store_.size(); ++i) {
             if (motions[i] != motion::driven) continue;
+            // the guard's limit: a drive that moves a particle more than half its radius a step
+            double v2 = 0.0;
+            for (int k = 0; k < D; ++k) v2 += double(store_.v(k)[i]) * double(store_.v(k)[i]);
+            const double r = double(store_.radius()[i]);
+            if (std::sqrt(v2) * dt > 0.5 * r)
+                throw invalid_argument("driven particle " + std::to_string(store_.ids()[i]) + " moves " +
+                                       detail::format_value(std::sqrt(v2) * dt / r) + " of its radius a step (" +
+                                       detail::format_value(std::sqrt(v2)) + " m/s at a time step of " +
+                                       detail::format_value(dt) + " s); the step's guard allows half a radius: " +
+                                       "at most " + detail::format_value(0.5 * r / dt) + " m/s at this step");
             for (int k = 0; k < D; ++k) {
                 const double step = std::abs(double(store_.v(k)[i])) * dt;
                 const double gap = spacing(store_.x(k)[i]);
@@ -530,11 +541,20 @@ private:
                                          ? "moved " + detail::format_value(std::sqrt(v2) * dt / double(r[i])) +
                                                " of its radius in one step"
                                          : "turned " + detail::format_value(std::sqrt(w2) * dt) + " rad in one step";
+            // the cause this run can see: a drive too fast for the step, a step that was not
+            // checked against the stable limit, or (the step checked) the scene itself
+            const std::string cause =
+                store_.motions()[i] == motion::driven
+                    ? "; it is driven at " + detail::format_value(std::sqrt(v2)) +
+                          " m/s, too fast for the time step " + detail::format_value(dt) + " s (a slower drive)"
+                : dt_check_ == time_step_check::force
+                    ? "; the time step " + detail::format_value(dt) +
+                          " s was set without the stability check and is likely above the stable limit"
+                    : "; the time step " + detail::format_value(dt) +
+                          " s passed the stability check, so look at the scene: particles that started with a "
+                          "large overlap, or an impact faster than the step resolves";
             throw simulation_error("step " + std::to_string(steps_) + " (t = " + detail::format_value(time_) +
-                                       " s): particle " + std::to_string(store_.ids()[i]) + " " + what +
-                                       "; the time step " + detail::format_value(dt) +
-                                       " s is likely above the stable limit, or particles started with a large "
-                                       "overlap",
+                                       " s): particle " + std::to_string(store_.ids()[i]) + " " + what + cause,
                                    steps_, store_.ids()[i]);
         }
     }

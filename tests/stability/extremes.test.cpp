@@ -749,6 +749,7 @@ TEST_SUITE("stability") {
         t.sim.set_time_step_fraction(0.5);
         floe::measure::test_options opt;
         opt.max_time = 1e-3;
+        opt.max_travel = 1.0; // the pin crosses the beam within a sample: past the default cap of h
         const auto out = floe::measure::run_specimen_test(t.sim, t.sp, opt, [](double, double) {});
         CHECK(out.error.empty());
         CHECK(out.failed);

@@ -21,17 +21,24 @@ struct beam {
     floe::simulation<beam_model> sim{floe::disk2d<double>{0.07},
                                      floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
                                      floe::bond::parallel_bond{{.youngs_modulus = 1e9, .tensile_strength = 1e6}}};
-    explicit beam(double dt_fraction) {
+    explicit beam(double dt_fraction, double speed = 0.02,
+                  floe::time_step_check check = floe::time_step_check::force) {
         floe::scene::specimen_spec spec;
         spec.d = 0.02;
-        spec.speed = 0.02;
+        spec.speed = speed;
         spec.material = sim.add_material({920.0, 1e9, 0.3});
         spec.tool_material = spec.material;
         const auto sp = floe::scene::build_specimen(sim, spec);
         floe::scene::bond_specimen(sim, sp);
-        sim.set_time_step(dt_fraction * sim.critical_time_step(), floe::time_step_check::force);
+        sim.set_time_step(dt_fraction * sim.critical_time_step(), check);
     }
 };
+
+/// The pin speed that moves it `radii` of its radius (10 mm) per step of half the stable step.
+double pin_speed(double radii) {
+    beam probe(0.5, 0.02);
+    return radii * 0.01 / probe.sim.time_step();
+}
 
 bool all_finite(const floe::simulation<beam_model>& sim) {
     for (int k = 0; k < 2; ++k)
@@ -111,5 +118,44 @@ TEST_SUITE("stability") {
         REQUIRE(first > 0);
         CHECK(later >= first);
         CHECK(later < first + 100);
+    }
+
+    TEST_CASE("guard: a drive too fast for the step is refused by set_time_step with the speed it allows") {
+        const double fast = pin_speed(0.6); // the guard stops a run at half a radius per step
+        try {
+            beam b(0.5, fast, floe::time_step_check::enforce);
+            FAIL("a pin moving 0.6 of its radius per step was accepted");
+        } catch (const floe::invalid_argument& e) {
+            const std::string what = e.what();
+            MESSAGE(what);
+            CHECK(what.find("driven particle") != std::string::npos);
+            CHECK(what.find("0.6 of its radius") != std::string::npos);
+            CHECK(what.find("at most") != std::string::npos);
+        }
+        CHECK_NOTHROW(beam(0.5, pin_speed(0.4), floe::time_step_check::enforce));
+    }
+
+    TEST_CASE("guard: forced past the check, a too fast drive trips the guard naming the drive, not the step") {
+        beam b(0.5, pin_speed(0.6));
+        b.sim.set_guard(1); // the first step: before the beam particles the pin hits can fly off
+        try {
+            b.sim.step(1000);
+            FAIL("the guard did not trip");
+        } catch (const floe::simulation_error& e) {
+            const std::string what = e.what();
+            MESSAGE(what);
+            CHECK(what.find("driven at") != std::string::npos);
+            CHECK(what.find("stable limit") == std::string::npos);
+        }
+    }
+
+    TEST_CASE("guard: above the stable limit, forced, the message says the step was not checked") {
+        beam b(10.0);
+        try {
+            b.sim.step(100000);
+            FAIL("the guard did not trip");
+        } catch (const floe::simulation_error& e) {
+            CHECK(std::string(e.what()).find("without the stability check") != std::string::npos);
+        }
     }
 }

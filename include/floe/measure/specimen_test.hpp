@@ -6,7 +6,18 @@
 /// Every `sample_interval` seconds of simulated time the load on the driven tool, the tool's
 /// displacement and the specimen gauge are recorded. The run stops when the load has fallen
 /// below `stop_fraction` of its maximum after bonds started to break (the specimen failed), or
-/// at `max_time`.
+/// at a limit: `max_time` of simulated time, or the tool travel limit.
+///
+/// The travel limit (`travel_limit`) lets a run go on until the specimen fails, whatever E_b,
+/// sigma_b and d are, and still ends a run that cannot fail. It is the smaller of
+///  - the travel at which the load would reach `strength_bound` (a stress, Pa: an upper bound of
+///    the strength the caller expects) at the compliance measured so far, U(P_max) / P_max, the
+///    tool's travel per newton at the largest load yet (which includes the indentation under the
+///    tools); contacts stiffen as they are pressed, so this overestimates the travel needed,
+///    and a specimen that softens before it breaks keeps the compliance of its stiffest state;
+///  - a travel at which the test has lost its meaning: the beam height h (bending), 20 % of
+///    the specimen's height (compression).
+/// Until the load is positive only the second applies.
 #pragma once
 
 #include <floe/core/error.hpp>
@@ -16,6 +27,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -24,19 +36,54 @@ namespace floe::measure {
 struct test_options {
     double sample_interval = 1e-4; ///< s of simulated time between curve samples
     double stop_fraction = 0.5;    ///< stop once P < this * P_max after the first break
-    double max_time = 5.0;         ///< s of simulated time at most
+    /// s of simulated time at most (infinity: the travel limit alone ends a run that does not fail)
+    double max_time = std::numeric_limits<double>::infinity();
+    /// m of tool travel at most; 0: the automatic limit of `travel_limit`
+    double max_travel = 0.0;
+    /// Pa: a stress the specimen is not expected to exceed, for the automatic travel limit
+    /// (0: only its geometric part)
+    double strength_bound = 0.0;
     deformation modulus_from = deformation::gauge;
+};
+
+/// Why a test run ended.
+enum class test_end {
+    failed,      ///< the load fell below `stop_fraction` of P_max after bonds broke
+    time_limit,  ///< `max_time` of simulated time passed first
+    travel_limit, ///< the tool travelled its limit first (`travel_limit`)
+    guard,       ///< the step's guard tripped (`error` says why)
+    interrupted, ///< the caller's `after_sample` asked to stop
 };
 
 struct test_outcome {
     std::vector<curve_point> curve;
     test_result result;
     double gauge_length = 0.0;
-    bool failed = false;        ///< the stop criterion was met (not max_time)
+    bool failed = false;        ///< the stop criterion was met (`end == test_end::failed`)
     bool interrupted = false;   ///< the caller's `after_sample` asked to stop
+    test_end end = test_end::time_limit;
+    double travel_limit = 0.0;  ///< m: the tool travel limit in force at the end
     double first_break = -1.0;  ///< time of the first broken bond, s (-1: none)
     std::string error;          ///< why the run stopped early (the step's guard tripped); empty if it did not
 };
+
+/// The travel at which a test has lost its meaning, m: the beam height (bending), 20 % of the
+/// specimen's height (compression).
+[[nodiscard]] inline double travel_cap(const scene::specimen& s) noexcept {
+    return s.spec.kind == scene::test_kind::bending ? s.h : 0.2 * s.gauge;
+}
+
+/// The tool travel limit in force once the largest load so far is `peak_load`, reached at the
+/// travel `peak_travel` (see the file's comment), m.
+[[nodiscard]] inline double travel_limit(const scene::specimen& s, const test_options& opt, double peak_load,
+                                         double peak_travel) {
+    if (opt.max_travel > 0.0) return opt.max_travel;
+    const double cap = travel_cap(s);
+    if (!(opt.strength_bound > 0.0) || !(peak_load > 0.0)) return cap;
+    // the load at strength_bound, from sigma(P) linear in P (load_curve.hpp)
+    const double p_bound = opt.strength_bound / stress(s, 1.0);
+    return std::min(cap, peak_travel * p_bound / peak_load);
+}
 
 /// What a test run has measured so far: all a resumed run needs besides the simulation (a
 /// checkpoint holds both, io/checkpoint.hpp).
@@ -66,7 +113,12 @@ test_outcome run_specimen_test(Sim& sim, const scene::specimen& spec, const test
                                Progress&& progress, AfterSample&& after_sample) {
     floe::detail::require_positive("sample interval", opt.sample_interval);
     floe::detail::require_in_range("stop fraction", opt.stop_fraction, 0.0, 1.0);
-    floe::detail::require_positive("max time", opt.max_time);
+    if (!(opt.max_time > 0.0)) // +infinity allowed
+        throw invalid_argument("max time must be positive, got " + floe::detail::format_value(opt.max_time));
+    floe::detail::require_non_negative("max travel", opt.max_travel);
+    floe::detail::require_non_negative("strength bound", opt.strength_bound);
+    if (!(spec.spec.speed > 0.0) && !std::isfinite(opt.max_time))
+        throw invalid_argument("the tool does not move (speed 0): a test without a time limit would never end");
     test_outcome out;
     const auto& p = sim.particles();
     if (!state.started) {
@@ -86,12 +138,33 @@ test_outcome run_specimen_test(Sim& sim, const scene::specimen& spec, const test
                state.curve.back().load < opt.stop_fraction * state.p_max;
     };
     out.failed = stopped(); // a resumed run that had already failed
-    while (!out.failed && sim.time() - t0 < opt.max_time) {
+    out.end = out.failed ? test_end::failed : test_end::time_limit;
+    const auto travelled = [&] { return state.curve.empty() ? 0.0 : state.curve.back().deflection; };
+    double peak_load = 0.0, peak_travel = 0.0; // of the samples so far (a resumed run has some)
+    const auto track_peak = [&](const curve_point& c) {
+        if (c.load > peak_load) {
+            peak_load = c.load;
+            peak_travel = c.deflection;
+        }
+        out.travel_limit = travel_limit(spec, opt, peak_load, peak_travel);
+    };
+    out.travel_limit = travel_limit(spec, opt, 0.0, 0.0);
+    for (const auto& c : state.curve) track_peak(c);
+    while (!out.failed) {
+        if (sim.time() - t0 >= opt.max_time) {
+            out.end = test_end::time_limit;
+            break;
+        }
+        if (travelled() >= out.travel_limit) {
+            out.end = test_end::travel_limit;
+            break;
+        }
         try {
             sim.step(every);
             if (sim.guard() != 0) sim.check(); // at every sample too: a short run must not slip through
         } catch (const simulation_error& e) { // keep the curve so far; the caller reports it
             out.error = e.what();
+            out.end = test_end::guard;
             break;
         }
         const double load = group_force(p, spec.loaded, 1);
@@ -100,8 +173,11 @@ test_outcome run_specimen_test(Sim& sim, const scene::specimen& spec, const test
         state.p_max = std::max(state.p_max, load);
         progress(sim.time() - t0, load);
         out.failed = stopped();
+        if (out.failed) out.end = test_end::failed;
+        track_peak(state.curve.back());
         if (!after_sample(sim, static_cast<const test_state&>(state))) {
             out.interrupted = !out.failed;
+            if (out.interrupted) out.end = test_end::interrupted;
             break;
         }
     }

@@ -52,6 +52,17 @@ struct site {
 /// Stacking of close-packed layers in 3D.
 enum class stacking { hcp, fcc };
 
+/// Whether row `row` of a layer of `kind` (0 = A, 1 = B, 2 = C) is shifted by d/2 and so holds
+/// one site less: a B layer's half-d shift makes its row shift alternate the other way (so the
+/// layer stays inside); a C layer's whole-d shift leaves the A pattern.
+[[nodiscard]] constexpr bool shifted_row(std::size_t row, std::size_t kind) noexcept {
+    return (row % 2 == 1) != (kind == 1);
+}
+/// The kind of layer `layer` (0 = A, 1 = B, 2 = C) in a stacking.
+[[nodiscard]] constexpr std::size_t layer_kind(std::size_t layer, stacking stack) noexcept {
+    return stack == stacking::hcp ? layer % 2 : layer % 3;
+}
+
 /// Sites of `layers` close-packed layers (1 layer = the 2D hexagonal lattice) of `rows` rows,
 /// even rows holding `per_row` sites; the lowest-left site's outer edge at (x0, y0, z0).
 [[nodiscard]] inline std::vector<site> hex_sites(std::size_t rows, std::size_t per_row, std::size_t layers, double d,
@@ -64,12 +75,9 @@ enum class stacking { hcp, fcc };
     const double dy = d * std::sqrt(3.0) / 2.0;
     const double dz = d * std::sqrt(2.0 / 3.0);
     for (std::size_t l = 0; l < layers; ++l) {
-        // 0 = A, 1 = B, 2 = C
-        const std::size_t kind = stack == stacking::hcp ? l % 2 : l % 3;
+        const std::size_t kind = layer_kind(l, stack);
         for (std::size_t r = 0; r < rows; ++r) {
-            // a B layer's half-d shift makes its row shift alternate the other way (so the layer
-            // stays inside); a C layer's whole-d shift leaves the A pattern
-            const bool shifted = (r % 2 == 1) != (kind == 1);
+            const bool shifted = shifted_row(r, kind);
             const std::size_t n = shifted ? per_row - 1 : per_row;
             for (std::size_t k = 0; k < n; ++k)
                 out.push_back({x0 + d / 2 + (shifted ? d / 2 : 0.0) + double(k) * d,

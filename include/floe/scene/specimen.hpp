@@ -42,6 +42,7 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -63,6 +64,13 @@ struct specimen_spec {
     std::uint16_t tool_material = 0;
     stacking packing = stacking::hcp; ///< 3D only
 
+    /// Throws `floe::invalid_argument` naming the field, for a size that is not a finite
+    /// positive number and for a geometry the test cannot be run on: a specimen under 2
+    /// particles across or 4 along; in bending, supports less than d inside the beam's ends, a
+    /// span under twice the beam height (the test would measure shear and indentation, not
+    /// bending; the paper's l/h is 7.1), a tool radius under d/4 (the pin would sink between
+    /// two particles and press them with a contact of almost no radius) or over a quarter of the
+    /// span (a distributed load).
     void validate() const {
         floe::detail::require_positive("d", d);
         floe::detail::require_positive("length", length);
@@ -70,13 +78,73 @@ struct specimen_spec {
         floe::detail::require_positive("thickness", thickness);
         floe::detail::require_positive("tool radius", tool_radius);
         floe::detail::require_non_negative("speed", speed);
-        if (kind == test_kind::bending) {
-            floe::detail::require_positive("span", span);
-            if (span >= length) throw invalid_argument("span must be shorter than the beam length");
-        }
-        if (height < d || length < 2 * d) throw invalid_argument("the specimen must be at least a few particles in size");
+        const auto m = [](double v) { return floe::detail::format_value(v) + " m"; };
+        const bool bending = kind == test_kind::bending;
+        const char* across = bending ? "beam height" : "specimen width";
+        const char* along = bending ? "beam length" : "specimen height";
+        if (height < 2 * d)
+            throw invalid_argument(std::string(across) + " " + m(height) + " is under 2 particle diameters (d = " +
+                                   m(d) + "): at least " + m(2 * d));
+        if (length < 4 * d)
+            throw invalid_argument(std::string(along) + " " + m(length) + " is under 4 particle diameters (d = " +
+                                   m(d) + "): at least " + m(4 * d));
+        if (!bending) return;
+        floe::detail::require_positive("span", span);
+        if (span > length - 2 * d + 1e-9 * length) // a tolerance for round-off in length - 2 d
+            throw invalid_argument("span " + m(span) + " puts the supports less than d = " + m(d) +
+                                   " inside the ends of the " + m(length) + " beam: at most " + m(length - 2 * d));
+        if (span < 2 * height)
+            throw invalid_argument("span " + m(span) + " is under twice the beam height " + m(height) +
+                                   ": a bending test needs at least " + m(2 * height));
+        if (tool_radius < d / 4)
+            throw invalid_argument("tool radius " + m(tool_radius) + " is under a quarter of d = " + m(d) +
+                                   ": the pin would sink between two particles; at least " + m(d / 4));
+        if (tool_radius > span / 4)
+            throw invalid_argument("tool radius " + m(tool_radius) + " is over a quarter of the span " + m(span) +
+                                   ": at most " + m(span / 4));
     }
 };
+
+/// The lattice a spec builds and its size, found without building it: what a caller checks
+/// before it commits memory to a scene. `build_specimen` builds exactly this lattice.
+struct specimen_shape {
+    std::size_t per_row = 0, rows = 0, layers = 1;
+    double particles = 0.0;      ///< specimen particles (a double: a mistyped size can exceed any integer)
+    double tool_particles = 0.0; ///< pin and supports, or the two plates
+    double bonds_bound = 0.0;    ///< at most this many bonds: 3 per particle in 2D, 6 in 3D (touching neighbours)
+};
+
+/// The shape of the specimen `spec` describes in dimension `dim` (2 or 3), after `validate`.
+[[nodiscard]] inline specimen_shape shape_of(const specimen_spec& spec, int dim) {
+    spec.validate();
+    const bool bending = spec.kind == test_kind::bending;
+    const double along = bending ? spec.length : spec.height, across = bending ? spec.height : spec.length;
+    const double thick = dim == 3 ? spec.thickness : spec.d;
+    specimen_shape s;
+    // a mistyped size: the order of magnitude is all a caller needs to refuse it
+    if (std::max({along, across, thick}) / spec.d > 1e9) {
+        s.particles = along / spec.d * (across / spec.d) * (thick / spec.d);
+        s.bonds_bound = (dim == 3 ? 6.0 : 3.0) * s.particles;
+        s.tool_particles = bending ? 3.0 : 2.0 * along / spec.d;
+        return s;
+    }
+    s.per_row = static_cast<std::size_t>(std::floor(along / spec.d + 1e-9));
+    s.rows = rows_for_height(across, spec.d);
+    s.layers = dim == 3 ? layers_for_thickness(spec.thickness, spec.d) : 1;
+    // hex_sites' rows, the plates on the bottom and top row of each layer
+    // layers of each kind (A, B, C) come in turn: count them, not loop over them
+    const std::size_t period = spec.packing == stacking::hcp ? 2 : 3;
+    for (std::size_t first = 0; first < std::min(period, s.layers); ++first) {
+        const std::size_t kind = layer_kind(first, spec.packing);
+        const double of_kind = double((s.layers - first + period - 1) / period);
+        const auto sites = [&](std::size_t r) { return double(s.per_row - (shifted_row(r, kind) ? 1 : 0)); };
+        const double shifted = double(kind == 1 ? (s.rows + 1) / 2 : s.rows / 2); // rows holding one site less
+        s.particles += of_kind * (double(s.rows) * double(s.per_row) - shifted);
+        s.tool_particles += of_kind * (bending ? 3.0 : sites(0) + sites(s.rows - 1));
+    }
+    s.bonds_bound = (dim == 3 ? 6.0 : 3.0) * s.particles;
+    return s;
+}
 
 /// What was built: ids, counts and the actual geometry.
 struct specimen {
@@ -167,18 +235,19 @@ specimen build_specimen(Sim& sim, const specimen_spec& spec) {
     using dim_t = typename Sim::dimension;
     using S = typename dim_t::scalar;
     constexpr int D = dim_t::dim;
-    spec.validate();
     specimen out;
     out.spec = spec;
     const double d = spec.d;
     const bool bending = spec.kind == test_kind::bending;
 
     // lattice: rows along x; bending: L along x, h along y; compression: width along x
-    const double along = bending ? spec.length : spec.height;
-    const double across = bending ? spec.height : spec.length;
-    out.per_row = static_cast<std::size_t>(std::floor(along / d + 1e-9));
-    out.rows = rows_for_height(across, d);
-    out.layers = D == 3 ? layers_for_thickness(spec.thickness, d) : 1;
+    const specimen_shape shape = shape_of(spec, D);
+    if (shape.per_row == 0)
+        throw invalid_argument("the specimen would hold ~" + floe::detail::format_value(shape.particles) +
+                               " particles, more than any memory holds");
+    out.per_row = shape.per_row;
+    out.rows = shape.rows;
+    out.layers = shape.layers;
     auto sites = hex_sites(out.rows, out.per_row, out.layers, d, 0.0, 0.0, 0.0, spec.packing);
 
     double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin, zmax = -ymin, zmin = ymin;
