@@ -58,6 +58,66 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
       set_tests_properties(example.${example}.${what} PROPERTIES LABELS examples)
     endforeach()
   endforeach()
+  # bad input whose error names its cause: name|examples|args|text the error line must hold
+  set(floe_named_refusals
+    "scene_too_big|both|--d,1e-5|this machine has"
+    "long_specimen|both|--length,1e6|this machine has"
+    "huge_3d|both|--dim,3,--d,0.0005|particles per GB"
+    "fast_drive|both|--speed,1e6|faster than the step resolves"
+    "thin_specimen|both|--height,0.015|under 2 particle diameters"
+    "negative_max_time|both|--max-time,-1|--max-time must be positive"
+    "bad_max_travel|both|--max-travel,far|--max-travel must be a finite number"
+    "tiny_tool|three_point_bending|--tool-radius,1e-9|at least 0.0025 m"
+    "span_past_ends|three_point_bending|--span,0.69|at most 0.68 m"
+    "short_span|three_point_bending|--span,0.1|under twice the beam height"
+    "utf16_config|three_point_bending|--config,${PROJECT_SOURCE_DIR}/tests/examples/configs/utf16.json|is UTF-16")
+  foreach(case IN LISTS floe_named_refusals)
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 what)
+    list(GET parts 1 which)
+    list(GET parts 2 args)
+    list(GET parts 3 match)
+    set(examples three_point_bending uniaxial_compression)
+    if(NOT which STREQUAL "both")
+      set(examples ${which})
+    endif()
+    foreach(example IN LISTS examples)
+      add_test(NAME example.${example}.${what}
+        COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_${example}>" "-DARGS=${args}" -DEXPECT=2
+                "-DMATCH=${match}" -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
+      set_tests_properties(example.${example}.${what} PROPERTIES LABELS examples)
+    endforeach()
+  endforeach()
+  # a run that ends at its limit before the specimen fails: exit code 4, a lower bound of the
+  # strength and no strength (name|example|args|stdout must hold|stdout must not hold, '|'-separated as OUT_NOT)
+  set(floe_no_failure
+    "no_failure_time|three_point_bending|--speed,0.02,--max-time,0.05|no failure within --max-time 0.05 s|sigma_f =#first at t = -1#E_s ="
+    "no_failure_travel|uniaxial_compression|--speed,0.2,--max-travel,0.0005|no failure within --max-travel 0.0005 m|sigma_c =#E_s ="
+    "no_failure_json|three_point_bending|--speed,0.02,--max-time,0.05,--json|\"sigma_f\": null|\"sigma_f\": 0")
+  foreach(case IN LISTS floe_no_failure)
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 what)
+    list(GET parts 1 example)
+    list(GET parts 2 args)
+    list(GET parts 3 match)
+    list(GET parts 4 unwanted)
+    string(REPLACE "#" "|" unwanted "${unwanted}")
+    add_test(NAME example.${example}.${what}
+      COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_${example}>" "-DARGS=${args},--quiet" -DEXPECT=4
+              "-DOUT_MATCH=${match}" "-DOUT_NOT=${unwanted}" -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
+    set_tests_properties(example.${example}.${what} PROPERTIES LABELS examples)
+  endforeach()
+  # a failed run whose curve gives no E_s says why: here the sampling is coarser than the test
+  add_test(NAME example.three_point_bending.coarse_sampling
+    COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_three_point_bending>"
+            "-DARGS=--d,0.02,--speed,0.2,--sample,0.005,--quiet" -DEXPECT=3 "-DMATCH=is too coarse"
+            -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
+  set_tests_properties(example.three_point_bending.coarse_sampling PROPERTIES LABELS examples)
+  # a checkpoint of one example is refused by the other, naming both
+  add_test(NAME example.foreign_checkpoint
+    COMMAND "${PROJECT_SOURCE_DIR}/tests/examples/foreign_checkpoint.sh" "$<TARGET_FILE:floe_example_three_point_bending>"
+            "$<TARGET_FILE:floe_example_uniaxial_compression>" "${CMAKE_CURRENT_BINARY_DIR}/foreign_checkpoint")
+  set_tests_properties(example.foreign_checkpoint PROPERTIES LABELS examples TIMEOUT 120)
   # far above the stable step, forced: the run fails (the guard trips, or the specimen breaks
   # before a curve could be measured): exit 3, one error line, the curve so far written
   foreach(example three_point_bending uniaxial_compression)

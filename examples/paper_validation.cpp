@@ -21,6 +21,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -37,6 +38,7 @@ struct result {
     std::size_t particles = 0, bonds = 0;
     std::uint64_t steps = 0;
     double wall = 0, first_break = 0;
+    std::string failure; ///< why the run measured nothing (cli::unmeasured_reason); empty when it did
 };
 
 const char* name(test_kind k) { return k == test_kind::bending ? "bending" : "compression"; }
@@ -53,6 +55,7 @@ std::vector<result> run_all(const std::vector<std::pair<std::string, run::params
             const auto& [study, p] = cases[k];
             const auto r = run::run_specimen(p);
             result& o = out[k];
+            o.failure = cli::unmeasured_reason(r); // a row without a measurement stops the report below
             o.study = study;
             o.in = r.in;
             o.h_over_d = r.specimen.h_over_d;
@@ -73,6 +76,10 @@ std::vector<result> run_all(const std::vector<std::pair<std::string, run::params
     std::vector<std::thread> pool;
     for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
     for (auto& t : pool) t.join();
+    for (const auto& o : out)
+        if (!o.failure.empty())
+            throw std::runtime_error(fmt::format("{} {} at d = {:g} m measured nothing: {}", o.study, name(o.in.kind),
+                                                 o.in.d, o.failure));
     return out;
 }
 

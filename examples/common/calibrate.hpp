@@ -5,6 +5,7 @@
 // Table 3 does), run both tests again with them, and report the error against the targets.
 #pragma once
 
+#include "specimen_report.hpp"
 #include "specimen_run.hpp"
 
 #include <array>
@@ -41,10 +42,12 @@ inline ratios measure_ratios(run::params base) {
     base.kind = floe::scene::test_kind::bending;
     base.length = base.height = base.thickness = 0.0;
     const auto b = run::run_specimen(base);
+    cli::require_measured(b);
     r.e_bend = b.outcome.result.modulus / base.e_b;
     r.f_bend = b.outcome.result.strength / base.sigma_b;
     base.kind = floe::scene::test_kind::compression;
     const auto c = run::run_specimen(base);
+    cli::require_measured(c);
     r.e_comp = c.outcome.result.modulus / base.e_b;
     r.f_comp = c.outcome.result.strength / base.sigma_b;
     return r;
@@ -72,6 +75,7 @@ inline std::vector<row> calibrated_runs(run::params base, const ratios& r, const
         p.e_b = t.youngs / j.e_ratio;
         p.sigma_b = j.target / j.f_ratio;
         const auto rep = run::run_specimen(p);
+        cli::require_measured(rep);
         out.push_back({j.test, j.level, p.e_b, p.sigma_b, j.target, rep.outcome.result.strength,
                        rep.outcome.result.modulus});
     }

@@ -60,6 +60,12 @@ inline std::vector<std::string> config_tokens(const std::string& path) {
     if (!in) throw config_error(fmt::format("cannot read config file {}", path));
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (in.bad()) throw config_error(fmt::format("cannot read config file {}", path));
+    // an editor's UTF-16 or UTF-32 (byte-order mark first): JSON files are UTF-8 (RFC 8259)
+    for (const std::string_view mark : {std::string_view("\x00\x00\xFE\xFF", 4), std::string_view("\xFF\xFE\x00\x00", 4),
+                                        std::string_view("\xFE\xFF"), std::string_view("\xFF\xFE")})
+        if (std::string_view(text).starts_with(mark))
+            throw config_error(fmt::format("config file {} is UTF-{} (it starts with a byte-order mark); save it as UTF-8",
+                                           path, mark.size() == 4 ? 32 : 16));
 
     // The parsed object would keep the last of two equal keys without a word; a repeated option
     // in a file is more likely a slip than an override.

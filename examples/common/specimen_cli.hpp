@@ -6,6 +6,8 @@
 
 #include "config_file.hpp"
 #include "guarded_main.hpp"
+#include "scene_size.hpp"
+#include "specimen_report.hpp"
 #include "specimen_run.hpp"
 
 #include <floe/floe.hpp>
@@ -41,7 +43,7 @@ struct usage_error : std::invalid_argument {
 /// Every option with its default; flags have "0"/"1".
 struct option {
     std::string value;
-    const char* help;
+    std::string help;
     bool flag = false;
 };
 
@@ -78,14 +80,23 @@ public:
             {"modulus-from", {"gauge", "E_s from 'gauge' (on the specimen) or 'tool' (pin/plate travel)"}},
             {"sample", {"1e-4", "curve sample interval, s of simulated time"}},
             {"stop-drop", {"0.5", "stop when the load falls below this fraction of P_max"}},
-            {"max-time", {"5", "simulated time limit, s"}},
+            {"max-time", {"none", "simulated time limit, s ('none': the tool travel limit ends a run that does not fail)"}},
+            {"max-travel", {"auto", fmt::format("tool travel limit, m; 'auto': where the load would reach {:g} x the larger "
+                                                "of sigma_b and tau_b at the compliance measured so far (travel per "
+                                                "newton at the largest load), at most {}",
+                                                bend ? run::params::strength_bound_bending
+                                                     : run::params::strength_bound_compression,
+                                                bend ? "the beam height" : "20% of the specimen height")}},
+            {"force-size", {"0", fmt::format("build a scene that looks too big for this machine's memory (about "
+                                             "{:.2g} particles per GB in 2D, {:.2g} in 3D)",
+                                             run::particles_per_gb(2), run::particles_per_gb(3)), true}},
             {"threads", {"0", "threads for the step (0: every core; results do not depend on it)"}},
             {"csv", {"", "write the load curve to this CSV file"}},
             {"break-log", {"", "write every broken bond (time, step, ids, position, mode, stresses) to this CSV file"}},
             {"vtk", {"", "write ParaView files (particles and bonds as .vtp, a .pvd series) into this directory"}},
             {"png", {"", "render crack snapshots around failure and the load curve as PNG into this directory"}},
             {"checkpoint", {"", "write the complete state to this file every --checkpoint-every samples"}},
-            {"restart", {"", "resume the run of this checkpoint (its options; outputs and --max-time may change)"}},
+            {"restart", {"", "resume the run of this checkpoint (its options; outputs, --threads, --max-time and --max-travel may change)"}},
             {"every", {"100", "samples (--sample s each) between VTK frames and between checkpoints"}},
             {"vtk-every", {"0", "samples between VTK frames (0: --every)"}},
             {"checkpoint-every", {"0", "samples between checkpoints (0: --every)"}},
@@ -125,7 +136,7 @@ public:
             const std::string key = t.substr(2, eq - 2);
             if (o_.at(key).value != t.substr(eq + 1))
                 throw usage_error(fmt::format("--{} is {} in the checkpoint {}; a restart continues that run, so "
-                                              "only its outputs, --threads and --max-time may change",
+                                              "only its outputs, --threads, --max-time and --max-travel may change",
                                               key, t.substr(eq + 1), str("restart")));
         }
     }
@@ -133,7 +144,7 @@ public:
     /// The options that define the run (all but outputs, threads and the time limit), as
     /// "--key=value" tokens: what a checkpoint keeps for `--restart`.
     [[nodiscard]] std::string run_note() const {
-        std::string note;
+        std::string note = "example=" + example_name(kind_) + "\n";
         for (const auto& [k, o] : o_)
             if (!is_output(k)) note += "--" + k + "=" + o.value + "\n";
         return note;
@@ -143,7 +154,7 @@ public:
     [[nodiscard]] static bool is_output(const std::string& key) {
         static const char* const keys[] = {"csv", "break-log", "vtk", "png", "checkpoint", "restart", "every",
                                            "vtk-every", "checkpoint-every", "config", "json", "quiet", "help",
-                                           "threads", "max-time"};
+                                           "threads", "max-time", "max-travel", "force-size"};
         return std::find(std::begin(keys), std::end(keys), key) != std::end(keys);
     }
 
@@ -167,6 +178,11 @@ public:
     }
 
     [[nodiscard]] floe::scene::test_kind kind() const noexcept { return kind_; }
+
+    /// The example that runs a test of `kind`.
+    [[nodiscard]] static std::string example_name(floe::scene::test_kind kind) {
+        return kind == floe::scene::test_kind::bending ? "three_point_bending" : "uniaxial_compression";
+    }
 
 private:
     /// `--key value`, `--key=value` and bare flags; `where` prefixes errors (a config file).
@@ -206,6 +222,17 @@ private:
             tokens.push_back(note.text.substr(at, end - at));
             at = end == std::string::npos ? note.text.size() : end + 1;
         }
+        // the first line names the example (and so the test) that wrote the checkpoint
+        const std::string mine = example_name(kind_);
+        const std::string head = tokens.empty() ? "" : tokens.front();
+        if (head.rfind("example=", 0) != 0)
+            throw floe::io::checkpoint_error(fmt::format("checkpoint {} does not say which example wrote it; {} "
+                                                         "resumes only its own checkpoints",
+                                                         path, mine));
+        if (const std::string theirs = head.substr(8); theirs != mine)
+            throw floe::io::checkpoint_error(fmt::format("checkpoint {} was written by {}, not by {}: resume it with {}",
+                                                         path, theirs, mine, theirs));
+        tokens.erase(tokens.begin());
         for (const auto& t : tokens) {
             const auto eq = t.find('=');
             if (t.substr(0, 2) != "--" || eq == std::string::npos || !o_.contains(t.substr(2, eq - 2)) ||
@@ -268,79 +295,13 @@ inline run::params to_params(const options& o) {
     p.threads = unsigned(threads);
     p.test.sample_interval = o.num("sample");
     p.test.stop_fraction = o.num("stop-drop");
-    p.test.max_time = o.num("max-time");
+    if (o.str("max-time") != "none") p.test.max_time = o.num("max-time");
+    if (o.str("max-travel") != "auto") p.test.max_travel = o.num("max-travel");
+    p.force_size = o.flag("force-size");
     const std::string from = o.str("modulus-from");
     if (from != "gauge" && from != "tool") throw usage_error("--modulus-from must be 'gauge' or 'tool'");
     p.test.modulus_from = from == "gauge" ? floe::measure::deformation::gauge : floe::measure::deformation::tool;
     return p;
-}
-
-/// The energy ledger at the end of a run, J (floe/core/energy.hpp).
-inline floe::io::json_object energy_json(const floe::energy_balance& e) {
-    floe::io::json_object j;
-    j.add("start", e.start)
-        .add("work_in", e.work_in)
-        .add("kinetic", e.kinetic)
-        .add("bond_strain", e.bond_strain)
-        .add("contact_elastic", e.contact_elastic)
-        .add("gravity_potential", e.gravity_potential)
-        .add("damping", e.damping)
-        .add("friction", e.friction)
-        .add("breakage", e.breakage)
-        .add("local_damping", e.local_damping)
-        .add("residual", e.residual())
-        .add("relative_residual", e.relative_residual());
-    return j;
-}
-
-/// The JSON summary of a run (DESIGN section 8).
-inline std::string to_json(const run::report& r) {
-    const bool bend = r.in.kind == floe::scene::test_kind::bending;
-    const auto& res = r.outcome.result;
-    const auto& sp = r.specimen;
-    floe::io::json_object j;
-    j.add("test", bend ? "three_point_bending" : "uniaxial_compression")
-        .add("dim", r.in.dim)
-        .add("d", r.in.d)
-        .add("h", sp.h)
-        .add("b", sp.b)
-        .add("h_over_d", sp.h_over_d)
-        .add("rows", sp.rows)
-        .add("layers", sp.layers)
-        .add("packing", r.in.dim == 3 ? (r.in.packing == floe::scene::stacking::hcp ? "hcp" : "fcc") : "hexagonal")
-        .add("particles", sp.specimen_particles)
-        .add("tool_particles", r.all_particles - sp.specimen_particles)
-        .add("bonds", r.bonds)
-        .add("E_b", r.in.e_b)
-        .add("sigma_b", r.in.sigma_b)
-        .add("speed", r.in.speed)
-        .add("steps", r.steps)
-        .add("dt", r.dt)
-        .add("dt_rule", r.dt_rule)
-        .add("dt_critical", r.dt_critical)
-        .add("simulated_seconds", r.simulated)
-        .add("wall_seconds", r.wall)
-        .add("threads", r.threads)
-        .add("failed", r.outcome.failed)
-        .add("P_max", res.p_max)
-        .add("U_at_P_max", res.u_at_p_max)
-        .add("t_at_P_max", res.t_at_p_max)
-        .add(bend ? "sigma_f" : "sigma_c", res.strength)
-        .add(bend ? "sigma_f_over_sigma_b" : "sigma_c_over_sigma_b", res.strength / r.in.sigma_b)
-        .add("E_s", res.modulus)
-        .add("E_s_over_E_b", res.modulus / r.in.e_b)
-        .add("E_s_from", r.in.test.modulus_from == floe::measure::deformation::gauge ? "gauge" : "tool")
-        .add("E_s_gauge", r.e_s_gauge())
-        .add("E_s_tool", r.e_s_tool())
-        .add("points_A_B", fmt::format("{:.0f}% and {:.0f}% of P_max", 100 * res.point_a, 100 * res.point_b))
-        .add("broken_bonds", r.broken)
-        .add("broken_in_tension", r.modes.tension)
-        .add("broken_in_shear", r.modes.shear)
-        .add("first_break_time", r.outcome.first_break)
-        .add("local_damping", r.in.local_damping)
-        .raw("energy", energy_json(r.energy).str())
-        .add("error", r.outcome.error);
-    return j.str();
 }
 
 /// Set by SIGINT and SIGTERM: the run stops after its current sample, writes a checkpoint and
@@ -378,16 +339,16 @@ inline int run_and_report(const options& o) {
     const run::params p = to_params(o);
     const run::outputs out = to_outputs(o);
     const bool bar = !o.flag("quiet") && isatty(fileno(stderr));
-    int last = -1;
+    auto last = std::chrono::steady_clock::now() - std::chrono::seconds(1);
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
     const auto r = run::run_specimen(
         p,
         [&](double t, double load, std::size_t broken) {
             if (!bar) return;
-            const int pct = int(100.0 * std::min(1.0, t / p.test.max_time));
-            if (pct == last && broken == 0) return;
-            last = pct;
+            const auto now = std::chrono::steady_clock::now();
+            if (now - last < std::chrono::milliseconds(200)) return; // a few updates a second
+            last = now;
             fmt::print(stderr, "\r t = {:8.4f} s  P = {:10.2f} N  broken {:6}", t, load, broken);
         },
         out);
@@ -405,44 +366,7 @@ inline int run_and_report(const options& o) {
     }
     if (!o.str("csv").empty()) floe::io::write_curve_csv(o.str("csv"), r.specimen, r.outcome.curve);
     if (!o.str("break-log").empty()) floe::io::write_break_log_csv(o.str("break-log"), r.breaks);
-    // what was run is written; the run itself failed, or gave no curve to measure
-    std::string failure = r.outcome.error;
-    if (failure.empty() && !(std::isfinite(r.outcome.result.modulus) && r.outcome.result.modulus > 0.0))
-        failure = fmt::format("the load curve ({} samples, {} steps) has no rising branch to measure E_s on; "
-                              "the specimen broke at once (is the time step of {:.3g} s far above the stable "
-                              "limit of {:.3g} s?)",
-                              r.outcome.curve.size(), r.steps, r.dt, r.dt_critical);
-    if (!failure.empty()) {
-        if (o.flag("json")) fmt::print("{}\n", to_json(r));
-        fmt::print(stderr, "error: the run failed: {}\n", failure);
-        return 3;
-    }
-    if (o.flag("json")) {
-        fmt::print("{}\n", to_json(r));
-        return 0;
-    }
-    const bool bend = p.kind == floe::scene::test_kind::bending;
-    const auto& res = r.outcome.result;
-    const bool gauge = p.test.modulus_from == floe::measure::deformation::gauge;
-    fmt::print("{} ({}D), d = {} m: {} particles, {} bonds, h = {:.4f} m, h/d = {:.2f}\n",
-               bend ? "three-point bending" : "uniaxial compression", p.dim, p.d, r.specimen.specimen_particles,
-               r.bonds, r.specimen.h, r.specimen.h_over_d);
-    fmt::print("dt = {:.3g} s ({}; stable limit {:.3g} s), {} steps, {:.3f} s simulated, {:.1f} s wall on {} thread{}\n",
-               r.dt, r.dt_rule, r.dt_critical, r.steps, r.simulated, r.wall, r.threads, r.threads == 1 ? "" : "s");
-    fmt::print("P_max = {:.1f} N   {} = {:.4g} MPa ({} / sigma_b = {:.3f})\n", res.p_max, bend ? "sigma_f" : "sigma_c",
-               res.strength / 1e6, bend ? "sigma_f" : "sigma_c", res.strength / p.sigma_b);
-    fmt::print("E_s = {:.4g} GPa (E_s / E_b = {:.3f}; from the {}, points A, B at {:.0f}%, {:.0f}% of P_max; "
-               "from the {}: {:.4g} GPa)\n",
-               res.modulus / 1e9, res.modulus / p.e_b, gauge ? "specimen gauge" : "tool travel", 100 * res.point_a,
-               100 * res.point_b, gauge ? "tool travel" : "specimen gauge", r.other.modulus / 1e9);
-    fmt::print("broken bonds: {} ({} in tension, {} in shear), first at t = {:.4f} s{}\n", r.broken, r.modes.tension,
-               r.modes.shear, r.outcome.first_break, r.outcome.failed ? "" : " (no failure before --max-time)");
-    const auto& e = r.energy;
-    fmt::print("energy: work in {:.4g} J = stored {:.4g} (kinetic {:.3g}, bonds {:.3g}, contacts {:.3g}) + dissipated "
-               "{:.4g} (damping {:.3g}, friction {:.3g}, broken bonds {:.3g}, local {:.3g}); balance off by {:.2f}%\n",
-               e.work_in, e.stored() - e.start, e.kinetic, e.bond_strain, e.contact_elastic, e.dissipated(), e.damping,
-               e.friction, e.breakage, e.local_damping, 100 * e.relative_residual());
-    return 0;
+    return print_report(r, o.flag("json"));
 }
 
 /// main() of both examples.

@@ -4,6 +4,7 @@
 // validation sweeps and the calibration.
 #pragma once
 
+#include "scene_size.hpp"
 #include "snapshots.hpp"
 
 #include <floe/floe.hpp>
@@ -48,6 +49,7 @@ struct params {
     floe::measure::test_options test;
     unsigned threads = 1; ///< for the step; 0: every thread OpenMP offers
     double local_damping = 0.0; ///< Cundall's alpha, 0: off
+    bool force_size = false;    ///< build a scene even when it looks too big for this machine (scene_size.hpp)
 
     /// The paper's specimen dimensions for the test kind where not set.
     void fill_geometry() {
@@ -56,6 +58,32 @@ struct params {
         if (height == 0.0) height = bend ? 0.07 : 0.1;
         if (thickness == 0.0) thickness = bend ? 0.07 : 0.1;
     }
+
+    /// The specimen's geometry and loading (materials are the simulation's to assign).
+    [[nodiscard]] floe::scene::specimen_spec spec() const {
+        floe::scene::specimen_spec s;
+        s.kind = kind;
+        s.d = d;
+        s.length = length;
+        s.height = height;
+        s.thickness = thickness;
+        s.span = span;
+        s.tool_radius = tool_radius;
+        s.speed = speed;
+        s.packing = packing;
+        return s;
+    }
+
+    /// A stress the specimen will not reach, for the automatic tool travel limit
+    /// (measure/specimen_test.hpp): about three times the strength floe finds at the paper's
+    /// defaults, sigma_f = 1.38 sigma_b and sigma_c = 4.6 sigma_b (docs/validation.md), over the
+    /// larger of the two bond strengths.
+    [[nodiscard]] double strength_bound() const {
+        const double bond = std::max(sigma_b, tau_b > 0.0 ? tau_b : sigma_b);
+        return (kind == floe::scene::test_kind::bending ? strength_bound_bending : strength_bound_compression) * bond;
+    }
+    static constexpr double strength_bound_bending = 4.0;
+    static constexpr double strength_bound_compression = 15.0;
 };
 
 /// What a run writes besides its results, and where it starts from. Intervals count load-curve
@@ -119,25 +147,18 @@ report run_with(params in, Dim dim, Progress&& progress, const outputs& out = {}
                                     .tensile_strength = in.sigma_b,
                                     .shear_strength = in.tau_b}};
     floe::simulation<model> sim{dim, contact, bond};
-    floe::scene::specimen_spec spec;
-    spec.kind = in.kind;
-    spec.d = in.d;
-    spec.length = in.length;
-    spec.height = in.height;
-    spec.thickness = in.thickness;
-    spec.span = in.span;
-    spec.tool_radius = in.tool_radius;
-    spec.speed = in.speed;
-    spec.packing = in.packing;
+    floe::scene::specimen_spec spec = in.spec();
     spec.material = sim.add_material({S(in.rho), S(e_particle), S(in.nu)});
     spec.tool_material = sim.add_material({S(in.rho), S(e_tool), S(in.nu)});
 
     report r;
-    r.in = in;
     r.specimen = floe::scene::build_specimen(sim, spec);
     r.bonds = floe::scene::bond_specimen(sim, r.specimen);
     r.all_particles = sim.particles().size();
     sim.set_contact_between_bonded(in.contact_bonded);
+    const bool bend = in.kind == floe::scene::test_kind::bending;
+    if (!(in.test.strength_bound > 0.0)) in.test.strength_bound = in.strength_bound();
+    r.in = in;
 
     // DESIGN section 5: the paper's 2e-6 s is above the stable limit at small d
     r.dt_critical = sim.critical_time_step();
@@ -152,6 +173,13 @@ report run_with(params in, Dim dim, Progress&& progress, const outputs& out = {}
         r.dt = in.dt;
         r.dt_rule = "given";
     }
+    // the drive moves the tool at most half a radius a step (the step's guard stops a run there)
+    const double tool_r = bend ? in.tool_radius : in.d / 2;
+    if (in.speed * r.dt > 0.5 * tool_r)
+        throw floe::invalid_argument(fmt::format(
+            "--speed {:g} m/s moves the {} {:.3g} of its radius per time step of {:.3g} s, faster than the step "
+            "resolves (half a radius): --speed {:.3g} at most",
+            in.speed, bend ? "pin" : "top plate", in.speed * r.dt / tool_r, r.dt, 0.5 * tool_r / r.dt));
     sim.set_time_step(r.dt, in.force_dt ? floe::time_step_check::force : floe::time_step_check::enforce);
     sim.set_threads(in.threads);
     r.threads = sim.threads();
@@ -162,7 +190,6 @@ report run_with(params in, Dim dim, Progress&& progress, const outputs& out = {}
         floe::io::load_checkpoint(out.restart, sim, state); // keeps the thread count set above
         r.resumed = true;
     }
-    const bool bend = in.kind == floe::scene::test_kind::bending;
     const std::string scene_title =
         fmt::format("{}{}, d = {:g} mm, {:g} mm/s", bend ? "three-point bending" : "uniaxial compression",
                     in.dim == 3 ? " (3D)" : "", 1e3 * in.d, 1e3 * in.speed);
@@ -234,6 +261,10 @@ report run_with(params in, Dim dim, Progress&& progress, const outputs& out = {}
 template <class Progress>
 report run_specimen(params in, Progress&& progress, const outputs& out = {}) {
     in.fill_geometry();
+    if (!in.force_size)
+        require_fits(estimate_size(in.spec(), in.dim), machine_memory(),
+                     fmt::format("--d {:g} with a {:g} x {:g} x {:g} m specimen{}", in.d, in.length, in.height,
+                                 in.thickness, in.dim == 3 ? " in 3D" : ""));
     if (in.dim == 2) return run_with(in, floe::disk2d<double>{in.thickness}, progress, out);
     if (in.dim == 3) return run_with(in, floe::sphere3d<double>{}, progress, out);
     throw floe::invalid_argument("dimension must be 2 or 3, got " + std::to_string(in.dim));

@@ -1,7 +1,9 @@
 # Runs PROGRAM with ARGS (comma-separated, so ctest passes them as one word) and fails unless it exits with EXPECT and, for a non-zero
 # EXPECT, prints exactly one line on stderr that starts with "error: ". With FILE, that file must exist
 # afterwards and not be empty (what a failed run wrote before it stopped). With MATCH, stderr must
-# contain that text.
+# contain that text. With OUT_MATCH, stdout must contain that text, with OUT_NOT (';'-separated
+# with '|'), it must contain none of those texts. Exit code 4 (no failure within the limit) is a
+# result printed on stdout, not an error line.
 string(REPLACE "," ";" ARGS "${ARGS}")
 if(DEFINED FILE)
   file(REMOVE "${FILE}")
@@ -11,7 +13,7 @@ execute_process(COMMAND "${PROGRAM}" ${ARGS}
 if(NOT rc STREQUAL "${EXPECT}")
   message(FATAL_ERROR "${PROGRAM} ${ARGS}: exit code ${rc}, expected ${EXPECT}\nstdout: ${out}\nstderr: ${err}")
 endif()
-if(NOT EXPECT STREQUAL "0")
+if(NOT EXPECT STREQUAL "0" AND NOT EXPECT STREQUAL "4")
   string(REGEX MATCHALL "\n" newlines "${err}")
   list(LENGTH newlines lines)
   if(NOT lines EQUAL 1 OR NOT err MATCHES "^error: ")
@@ -32,4 +34,19 @@ if(DEFINED FILE)
   if(size EQUAL 0)
     message(FATAL_ERROR "${PROGRAM} ${ARGS}: wrote an empty ${FILE}")
   endif()
+endif()
+if(DEFINED OUT_MATCH)
+  string(FIND "${out}" "${OUT_MATCH}" at)
+  if(at LESS 0)
+    message(FATAL_ERROR "${PROGRAM} ${ARGS}: expected '${OUT_MATCH}' on stdout, got:\n${out}")
+  endif()
+endif()
+if(DEFINED OUT_NOT)
+  string(REPLACE "|" ";" unwanted "${OUT_NOT}")
+  foreach(text IN LISTS unwanted)
+    string(FIND "${out}" "${text}" at)
+    if(NOT at LESS 0)
+      message(FATAL_ERROR "${PROGRAM} ${ARGS}: '${text}' on stdout:\n${out}")
+    endif()
+  endforeach()
 endif()
