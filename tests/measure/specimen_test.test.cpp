@@ -49,7 +49,7 @@ floe::scene::specimen block_of(test_kind kind) {
 } // namespace
 
 TEST_SUITE("measure") {
-    TEST_CASE("specimen test: the travel limit is the explicit one, the cap, or the bound at the measured compliance") {
+    TEST_CASE("specimen test: the travel limit is the explicit one or the cap or the bound at the measured compliance") {
         const auto bend = block_of(test_kind::bending), comp = block_of(test_kind::compression);
         floe::measure::test_options opt;
         // no bound: the travel at which the test loses its meaning
@@ -68,7 +68,7 @@ TEST_SUITE("measure") {
         CHECK(floe::measure::travel_limit(bend, opt, 100.0, 1e-3) == 2e-3);
     }
 
-    TEST_CASE("specimen test: a bound below the strength ends the run at the travel limit, not as a failure") {
+    TEST_CASE("specimen test: a bound below the strength ends the run at the travel limit and not as a failure") {
         beam b;
         floe::measure::test_options opt;
         opt.sample_interval = 1e-5;
@@ -87,7 +87,7 @@ TEST_SUITE("measure") {
         CHECK(reached == doctest::Approx(0.3e6).epsilon(0.1));
     }
 
-    TEST_CASE("specimen test: the default bound lets the beam fail; max_time ends it first when shorter") {
+    TEST_CASE("specimen test: the default bound lets the beam fail and max_time ends it first when shorter") {
         beam whole, cut;
         floe::measure::test_options opt;
         opt.sample_interval = 1e-5;
@@ -103,7 +103,7 @@ TEST_SUITE("measure") {
         CHECK(early.curve.back().time == doctest::Approx(0.5 * t_fail).epsilon(0.01));
     }
 
-    TEST_CASE("specimen test: a tool that does not move and no time limit is refused, not run forever") {
+    TEST_CASE("specimen test: a tool that does not move without a time limit is refused and not run forever") {
         beam b;
         auto sp = b.sp;
         sp.spec.speed = 0.0;

@@ -54,7 +54,7 @@ TEST_SUITE("scene") {
         CHECK(refusal(floe_test::specimen_of(test_kind::bending, 0.02)).empty()); // h/d = 3.5, the coarsest study
     }
 
-    TEST_CASE("specimen spec: tools, span and sizes out of proportion are refused with the bound") {
+    TEST_CASE("specimen spec: tools and spans and sizes out of proportion are refused with the bound") {
         auto bend = floe_test::specimen_of(test_kind::bending, 0.01);
         auto s = bend;
         s.tool_radius = 1e-9;

@@ -135,7 +135,7 @@ TEST_SUITE("stability") {
         CHECK_NOTHROW(beam(0.5, pin_speed(0.4), floe::time_step_check::enforce));
     }
 
-    TEST_CASE("guard: forced past the check, a too fast drive trips the guard naming the drive, not the step") {
+    TEST_CASE("guard: forced past the check a too fast drive trips the guard naming the drive and not the step") {
         beam b(0.5, pin_speed(0.6));
         b.sim.set_guard(1); // the first step: before the beam particles the pin hits can fly off
         try {
@@ -149,7 +149,7 @@ TEST_SUITE("stability") {
         }
     }
 
-    TEST_CASE("guard: above the stable limit, forced, the message says the step was not checked") {
+    TEST_CASE("guard: forced above the stable limit the message says the step was not checked") {
         beam b(10.0);
         try {
             b.sim.step(100000);

@@ -63,11 +63,11 @@ void sweep(test_kind kind, const std::vector<point>& constant, const std::vector
 } // namespace
 
 TEST_SUITE("validation") {
-    TEST_CASE("strength sweep: bending fails within the limit, sigma_f / sigma_b constant over sigma_b and E_b") {
+    TEST_CASE("strength sweep: bending fails within the limit with sigma_f / sigma_b constant over sigma_b and E_b") {
         sweep(test_kind::bending, {{0.5e6, 0.5e9}, {0.5e6, 3e9}, {3e6, 0.5e9}, {3e6, 3e9}}, {});
     }
 
-    TEST_CASE("strength sweep: compression fails within the limit, sigma_c / sigma_b constant up to 2e-3") {
+    TEST_CASE("strength sweep: compression fails within the limit with sigma_c / sigma_b constant up to 2e-3") {
         sweep(test_kind::compression, {{0.5e6, 0.5e9}, {0.5e6, 3e9}, {3e6, 3e9}, {2e6, 1e9}}, {{3e6, 0.5e9}});
     }
 }
