@@ -4,6 +4,7 @@
 // the estimate must not be below it, nor so far above that it refuses scenes that would fit.
 // Under AddressSanitizer the heap is the sanitizer's, so the test is skipped there.
 #include "../../examples/common/scene_size.hpp"
+#include "../support/test_support.hpp"
 
 #include <floe/floe.hpp>
 
@@ -49,14 +50,7 @@ double heap_of(Dim dim, const floe::scene::specimen_spec& spec_in) {
 
 template <class Dim>
 void check_estimate(Dim dim, floe::scene::test_kind kind, double d) {
-    floe::scene::specimen_spec spec;
-    spec.kind = kind;
-    spec.d = d;
-    if (kind == floe::scene::test_kind::compression) {
-        spec.length = 0.25;
-        spec.height = 0.1;
-        spec.thickness = 0.1;
-    }
+    const auto spec = floe_test::specimen_of(kind, d);
     const double heap = heap_of(dim, spec);
     const auto size = run::estimate_size(spec, Dim::dim);
     MESSAGE(Dim::dim << "D, d = " << d << ": " << size.particles << " particles, heap " << heap / 1e6
