@@ -261,11 +261,9 @@ void bond_kernel(benchmark::State& state) {
     auto& p = sim.particles();
     auto& bs = sim.bonds();
     using store_t = std::remove_reference_t<decltype(bs)>;
-    // the history: normal force, shear force and moment components, 3D axis
-    std::vector<std::span<S>> history{bs.normal_force()};
-    for (int k = 0; k < store_t::T; ++k) history.push_back(bs.shear_force(k));
-    for (int k = 0; k < store_t::M; ++k) history.push_back(bs.moment(k));
-    for (int k = 0; k < store_t::A; ++k) history.push_back(bs.axis(k));
+    // the law's history (normal force, shear force and moment components, 3D axis)
+    std::vector<std::span<S>> history;
+    for (int k = 0; k < store_t::history_count; ++k) history.push_back(bs.history(k));
     std::vector<std::vector<S>> saved;
     for (const auto& h : history) saved.emplace_back(h.begin(), h.end());
     const auto restore = [&] {

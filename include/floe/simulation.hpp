@@ -56,8 +56,13 @@ public:
     using vector = typename dimension::vector;
     using store_type = particle_store<dimension>;
     using neighbor_list = neighbor::verlet_list<scalar, dimension::dim>;
-    using bond_store_type = bond_store<scalar, dimension::dim>;
+    using bond_store_type = bond_store_of<dimension, bond_law>;
     static constexpr int D = dimension::dim;
+    static constexpr int R = dimension::rot_dim;
+    /// Numbers of contact history per pair (the law's `history_size`).
+    static constexpr int H = contact::history_size_of<contact_law, D, R>;
+    /// Components of the couple a contact law applies (0: a law without couples).
+    static constexpr int couple_dim = contact::has_couples<contact_law> ? R : 0;
     static constexpr bool has_contacts = contact_law::enabled;
     static constexpr bool has_bonds = bond_law::enabled;
     /// Whether the model keeps the energy ledger (`floe::track_energy`).
@@ -118,13 +123,20 @@ public:
         const vector d = store_.position(j) - store_.position(i);
         const scalar dist = d.norm();
         if (!(dist > scalar(0))) throw invalid_argument("bonded particles must not coincide");
-        std::array<scalar, 3> axis{0, 0, 0};
-        for (int k = 0; k < D; ++k) axis[std::size_t(k)] = d[k] / dist;
+        scalar axis[D];
+        for (int k = 0; k < D; ++k) axis[k] = d[k] / dist;
         const auto r = store_.radius();
-        bonds_.add(i, j, bond_.constants(store_.dimension(), r[i], r[j]), axis);
+        bonds_.add(i, j, bond_.constants(store_.dimension(), r[i], r[j]), initial_bond_history(axis));
         refresh();
         scene_changed_ = true;
         return bonds_.size() - 1;
+    }
+    /// A new bond's history along axis n: the law's `initial_history`, or zeros.
+    [[nodiscard]] auto initial_bond_history(const scalar (&n)[D]) const noexcept
+        requires(has_bonds)
+    {
+        if constexpr (requires { bond_.initial_history(n); }) return bond_.initial_history(n);
+        else return std::array<scalar, std::size_t(bond::history_size_of<bond_law, D>)>{};
     }
     /// Bonds every pair whose gap is at most `tolerance` times the sum of radii (touching
     /// particles of a lattice). Returns the number of bonds made.
@@ -170,8 +182,7 @@ public:
     /// Every bond broken so far, in order.
     [[nodiscard]] const std::vector<bond::break_record>& breaks() const noexcept { return breaks_; }
 
-    /// Strain energy stored in the intact bonds, J: F_n^2/(2 k_n S) + |F_t|^2/(2 k_t S)
-    /// + M_b^2/(2 k_n I) + M_tw^2/(2 k_t J).
+    /// Strain energy stored in the intact bonds, J (the bond law's `energy`).
     [[nodiscard]] double bond_energy() const
         requires(has_bonds)
     {
@@ -181,30 +192,13 @@ public:
             if (alive[b]) e += bond_energy(b);
         return e;
     }
-    /// Strain energy of bond b from its stored forces and moments, J.
+    /// Strain energy of bond b from its state (the bond law's `energy`), J.
     [[nodiscard]] double bond_energy(std::size_t b) const
         requires(has_bonds)
     {
-        double e = 0.0;
-        {
-            const double fn = bonds_.normal_force()[b];
-            double ft2 = 0.0, m2 = 0.0, mtw = 0.0;
-            for (int k = 0; k < bond_store_type::T; ++k) ft2 += double(bonds_.shear_force(k)[b]) * bonds_.shear_force(k)[b];
-            if constexpr (D == 2) {
-                m2 = double(bonds_.moment(0)[b]) * bonds_.moment(0)[b];
-            } else {
-                vector n, m;
-                for (int k = 0; k < 3; ++k) {
-                    n[k] = bonds_.axis(k)[b];
-                    m[k] = bonds_.moment(k)[b];
-                }
-                mtw = double(m.dot(n));
-                m2 = double(m.squaredNorm()) - mtw * mtw;
-            }
-            e += 0.5 * fn * fn / bonds_.kn_area()[b] + 0.5 * ft2 / bonds_.kt_area()[b] + 0.5 * m2 / bonds_.kn_inertia()[b];
-            if constexpr (D == 3) e += 0.5 * mtw * mtw / bonds_.kt_polar()[b];
-        }
-        return e;
+        const auto c = bonds_.constants_of(b);
+        const auto h = bonds_.history_of(b);
+        return bond_.template energy<D>(c.data(), h.data());
     }
 
     // --- time step ---------------------------------------------------------------------
@@ -334,7 +328,7 @@ public:
         // particle's displacement relative to the first, so it changes sign with the order
         struct spring {
             particle_id a, b;
-            std::array<scalar, D> xi;
+            std::array<scalar, std::size_t(H)> xi;
         };
         const auto before = [](const spring& x, const spring& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; };
         std::vector<spring> springs;
@@ -347,9 +341,9 @@ public:
                 for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
                     const particle_id a = ids[i], b = ids[nb[k]];
                     const scalar sign = a < b ? scalar(1) : scalar(-1);
-                    std::array<scalar, D> v;
+                    std::array<scalar, std::size_t(H)> v;
                     bool any = false;
-                    for (int c = 0; c < D; ++c) any |= (v[std::size_t(c)] = sign * xi_[c][k]) != scalar(0);
+                    for (int c = 0; c < H; ++c) any |= (v[std::size_t(c)] = sign * xi_[std::size_t(c)][k]) != scalar(0);
                     if (any) springs.push_back({std::min(a, b), std::max(a, b), v});
                 }
             std::sort(springs.begin(), springs.end(), before);
@@ -378,7 +372,7 @@ public:
         std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
         for (std::size_t m = 0; m < n; ++m) new_index[order[m]] = static_cast<std::uint32_t>(m);
         store_.permute(order);
-        if constexpr (has_bonds) bonds_.renumber(new_index);
+        if constexpr (has_bonds) bonds_.renumber(new_index, bond::swap_parity_of<bond_law, D>);
         bond_incidence_ = {};
         contact_incidence_ = {};
         nl_.invalidate();
@@ -394,18 +388,18 @@ public:
                     const spring key{std::min(a, b), std::max(a, b), {}};
                     const auto it = std::lower_bound(springs.begin(), springs.end(), key, before);
                     const bool found = it != springs.end() && it->a == key.a && it->b == key.b;
-                    for (int c = 0; c < D; ++c) xi_[c][k] = found ? sign * it->xi[std::size_t(c)] : scalar(0);
+                    for (int c = 0; c < H; ++c) xi_[std::size_t(c)][k] = found ? sign * it->xi[std::size_t(c)] : scalar(0);
                 }
             if constexpr (tracks_energy) { // the ledger's memory of the springs, from them
                 memory_.clear(nl_.pair_count());
-                for_each_touching([&](std::size_t, std::size_t, std::uint32_t k, scalar delta, const auto& pr, const vector&) {
-                    const scalar kt = contact_.coefficients(delta, pr).k_t;
-                    scalar s2 = 0;
-                    for (int c = 0; c < D; ++c) {
-                        s2 += xi_[c][k] * xi_[c][k];
-                        memory_.ft[std::size_t(c)][k] = -kt * xi_[c][k];
-                    }
-                    memory_.spring[k] = scalar(0.5) * kt * s2;
+                for_each_touching([&](std::size_t i, std::size_t j, std::uint32_t k, scalar delta, const auto& pr,
+                                      const vector& n) {
+                    const auto kin = resting_kinematics(i, j, delta, pr, n);
+                    std::array<scalar, std::size_t(H)> h = history_at(k);
+                    memory_.spring[k] = contact::spring_energy_of(contact_, kin, h.data());
+                    const auto f = contact_.force(kin, h.data()); // at rest: the springs' forces
+                    for (int c = 0; c < D; ++c) memory_.ft[std::size_t(c)][k] = f.tangential[c];
+                    for (int c = 0; c < couple_dim; ++c) memory_.couple[std::size_t(c)][k] = f.couple[c];
                 });
             }
         }
@@ -590,23 +584,47 @@ public:
     [[nodiscard]] const neighbor_list& neighbors() const noexcept { return nl_; }
     /// Number of touching pairs at the last force evaluation.
     [[nodiscard]] std::size_t contact_count() const noexcept { return touching_; }
-    /// Tangential spring displacement of the pair in neighbour-list slot k, m.
-    [[nodiscard]] vector tangential_displacement(std::size_t k) const noexcept {
+    /// The contact law's history of the pair in neighbour-list slot k (for hooke and hertz the
+    /// tangential spring displacement, m).
+    [[nodiscard]] std::array<scalar, std::size_t(H)> history_at(std::size_t k) const noexcept {
+        std::array<scalar, std::size_t(H)> h{};
+        for (int c = 0; c < H; ++c) h[std::size_t(c)] = xi_[std::size_t(c)][k];
+        return h;
+    }
+    /// The first D entries of the pair's history: the tangential spring displacement, m, for
+    /// the spring-dashpot laws.
+    [[nodiscard]] vector tangential_displacement(std::size_t k) const noexcept
+        requires(H >= D)
+    {
         vector s;
-        for (int c = 0; c < D; ++c) s[c] = xi_[c][k];
+        for (int c = 0; c < D; ++c) s[c] = xi_[std::size_t(c)][k];
         return s;
     }
+    /// The kinematics of pair (i, j) with normal n and overlap delta as if at rest (no relative
+    /// motion, dt = 0): what the law's energy and stored-state forces take.
+    [[nodiscard]] contact::kinematics<scalar, D, R> resting_kinematics(std::size_t i, std::size_t j, scalar delta,
+                                                                      const contact::pair_props<scalar>& pr,
+                                                                      const vector& n) const noexcept {
+        contact::kinematics<scalar, D, R> k{};
+        for (int c = 0; c < D; ++c) k.n[c] = n[c];
+        k.delta = delta;
+        k.a_i = store_.radius()[i] - scalar(0.5) * delta;
+        k.a_j = store_.radius()[j] - scalar(0.5) * delta;
+        k.props = pr;
+        return k;
+    }
 
-    /// Elastic energy stored in the contacts, J: normal springs plus k_t |xi|^2 / 2.
+    /// Elastic energy stored in the contacts, J: the normal springs plus the law's history
+    /// springs (k_t |xi|^2 / 2 for the tangential spring).
     [[nodiscard]] double contact_energy() const
         requires(has_contacts)
     {
         double e = 0.0;
-        for_each_touching([&](std::size_t, std::size_t, std::uint32_t k, scalar delta, const auto& props, const vector&) {
-            const auto c = contact_.coefficients(delta, props);
-            double s2 = 0.0;
-            for (int q = 0; q < D; ++q) s2 += double(xi_[q][k]) * double(xi_[q][k]);
-            e += double(contact_.normal_energy(delta, props)) + 0.5 * double(c.k_t) * s2;
+        for_each_touching([&](std::size_t i, std::size_t j, std::uint32_t k, scalar delta, const auto& props,
+                              const vector& n) {
+            const auto h = history_at(k);
+            e += double(contact_.normal_energy(delta, props)) +
+                 double(contact::spring_energy_of(contact_, resting_kinematics(i, j, delta, props, n), h.data()));
         });
         return e;
     }
@@ -694,7 +712,7 @@ private:
 
     void remap_history() {
         const auto prev = nl_.previous_slot();
-        for (int c = 0; c < D; ++c) {
+        for (std::size_t c = 0; c < std::size_t(H); ++c) {
             xi_old_[c].swap(xi_[c]);
             detail::reserve_headroom(xi_[c], prev.size());
             xi_[c].assign(prev.size(), scalar(0));
@@ -709,7 +727,7 @@ private:
         if constexpr (tracks_energy) parts_.resize(std::max<std::size_t>(parts_.size(), 1));
         if constexpr (has_contacts) {
             prepare_neighbors();
-            detail::scatter_sink<dimension, tracks_energy> sink(store_);
+            detail::scatter_sink<dimension, tracks_energy, couple_dim> sink(store_);
             if constexpr (tracks_energy) sink.memory = &memory_;
             touching_ = detail::contact_forces_rows(store_, contact_, nl_, xi_,
                                                     std::span<const pair_moduli<scalar>>(moduli_),
@@ -721,7 +739,7 @@ private:
             }
         }
         if constexpr (has_bonds) {
-            detail::scatter_sink<dimension, tracks_energy> sink(store_);
+            detail::scatter_sink<dimension, tracks_energy, couple_dim> sink(store_);
             auto on_break = [&](std::size_t b, bond::break_mode mode, scalar sigma, scalar tau) {
                 record_break(b, mode, sigma, tau);
                 bonds_.break_bond(b);
@@ -993,7 +1011,7 @@ private:
     /// which thread computes an item never changes its result.
     void forces_share(scalar h, int t, int nt) {
         const std::size_t np = store_.size();
-        detail::slot_sink<dimension, tracks_energy> sink(contact_slots_, bond_slots_);
+        detail::slot_sink<dimension, tracks_energy, couple_dim> sink(contact_slots_, bond_slots_);
         if constexpr (tracks_energy) sink.memory = &memory_;
         const double t0 = omp_get_wtime();
         if constexpr (has_contacts) {
@@ -1148,9 +1166,11 @@ private:
         for (std::size_t b = 0; b < bonds_.size(); ++b) {
             if (!alive[b]) continue;
             const std::size_t i = bi[b], j = bj[b];
-            rows_.add_normal(i, j, bonds_.kn_area()[b], im[i], im[j]);
-            rows_.add_tangential(i, j, bonds_.kt_area()[b], im[i], im[j], rad[i], rad[j], ii[i], ii[j]);
-            rows_.add_rotational(i, j, std::max(bonds_.kn_inertia()[b], D == 3 ? bonds_.kt_polar()[b] : scalar(0)), ii[i], ii[j]);
+            const auto c = bonds_.constants_of(b);
+            const auto k = bond_.template stiffness<D>(c.data());
+            rows_.add_normal(i, j, k.normal, im[i], im[j]);
+            rows_.add_tangential(i, j, k.tangential, im[i], im[j], rad[i], rad[j], ii[i], ii[j]);
+            rows_.add_rotational(i, j, k.rotational, ii[i], ii[j]);
         }
     }
 
@@ -1160,7 +1180,7 @@ private:
         const auto rad = store_.radius();
         const auto im = store_.inv_mass();
         const auto ii = store_.inv_inertia();
-        rows_.begin_damped(contact_.damping_ratio());
+        rows_.begin_damped(contact::damping_ratio_of(contact_));
         for (std::size_t i = 0; i < store_.size(); ++i)
             for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
                 const std::size_t j = nb[k];
@@ -1170,6 +1190,7 @@ private:
                 rows_.add_normal(i, j, kref.normal, im[i], im[j]);
                 if (kref.tangential > scalar(0))
                     rows_.add_tangential(i, j, kref.tangential, im[i], im[j], rad[i], rad[j], ii[i], ii[j]);
+                if (kref.rolling > scalar(0)) rows_.add_rotational(i, j, kref.rolling, ii[i], ii[j]);
             }
         // contacts that have not formed yet: a free particle with no pair in the list may still
         // meet the lightest free particle of the scene, so its row gets one such contact
@@ -1198,7 +1219,7 @@ private:
     bond_law bond_;
     neighbor_list nl_;
     std::vector<pair_moduli<scalar>> moduli_;
-    std::array<std::vector<scalar>, D> xi_, xi_old_;
+    detail::contact_history<dimension, contact_law> xi_, xi_old_; // the contact law's history, by slot
     bond_store_type bonds_;
     std::vector<bond::break_record> breaks_;
     std::vector<std::uint8_t> skip_, listed_;
@@ -1224,7 +1245,7 @@ private:
     // the energy ledger (tracks_energy): its integrals, per-thread tallies, the driven power at
     // the last force evaluation
     energy_balance ledger_;
-    detail::contact_memory<scalar, D> memory_;
+    detail::contact_memory<scalar, D, couple_dim> memory_;
     std::vector<ledger_part> parts_;
     double power_prev_ = 0.0;
     bool ledger_started_ = false;

@@ -48,12 +48,10 @@ template <class Dim>
     return sim;
 }
 
-/// `simulation::bond_energy() const` reads the stored bond axis through `bonds_.axis(k)`, which
-/// bond_store offers only non-const (store/bond_store.hpp): the 3D instantiation does not compile.
-/// Tested here, so the bug fails a check instead of the whole test build.
+/// `simulation::bond_energy() const` reads the stored bond axis from a const store: tested
+/// here, so a store without the const accessor fails a check instead of the whole test build.
 template <class Sim>
-inline constexpr bool bond_energy_compiles =
-    Sim::D == 2 || requires(const typename Sim::bond_store_type& bs) { bs.axis(0); };
+inline constexpr bool bond_energy_compiles = requires(const Sim& sim) { sim.bond_energy(); };
 
 /// sim.bond_energy(), or NaN (failing every comparison) with a failed check while it does not compile.
 template <class Sim>

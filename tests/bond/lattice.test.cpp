@@ -112,7 +112,7 @@ Eigen::Vector2d bond_force_on_second(const bonded_sim<Dim>& sim, std::size_t b) 
     const auto& ps = sim.particles();
     const Eigen::Vector2d dvec = ps.position(bs.second()[b]) - ps.position(bs.first()[b]);
     const Eigen::Vector2d n = dvec / dvec.norm(), t(-n[1], n[0]);
-    return -double(bs.normal_force()[b]) * n + double(bs.shear_force(0)[b]) * t;
+    return -double(floe_test::bond_history(bs, floe_test::bond_field::normal)[b]) * n + double(floe_test::bond_history(bs, floe_test::bond_field::shear, 0)[b]) * t;
 }
 
 /// Virial stress (tension positive, N/m) of the bonds whose centre lies in the reference window
@@ -266,7 +266,7 @@ TEST_CASE("bonded lattice: free interior particles follow the affine deformation
     const auto th = lattice_theory();
     double max_fn = 0.0;
     for (std::size_t b = 0; b < lat.sim.bonds().size(); ++b)
-        max_fn = std::max(max_fn, std::abs(double(lat.sim.bonds().normal_force()[b])));
+        max_fn = std::max(max_fn, std::abs(double(floe_test::bond_history(lat.sim.bonds(), floe_test::bond_field::normal)[b])));
     CHECK(max_fn > 0.1 * th.kn * t * rate.norm() * d);
 }
 

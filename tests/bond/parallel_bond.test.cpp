@@ -73,8 +73,8 @@ struct bonded_pair {
     /// The moment the bond puts on its second particle (2D: about z).
     [[nodiscard]] Eigen::Vector3d stored_moment() const {
         const auto& bs = sim.bonds();
-        if constexpr (Dim::dim == 2) return {0.0, 0.0, double(bs.moment(0)[0])};
-        else return {double(bs.moment(0)[0]), double(bs.moment(1)[0]), double(bs.moment(2)[0])};
+        if constexpr (Dim::dim == 2) return {0.0, 0.0, double(floe_test::bond_history(bs, floe_test::bond_field::moment, 0)[0])};
+        else return {double(floe_test::bond_history(bs, floe_test::bond_field::moment, 0)[0]), double(floe_test::bond_history(bs, floe_test::bond_field::moment, 1)[0]), double(floe_test::bond_history(bs, floe_test::bond_field::moment, 2)[0])};
     }
     /// Total angular momentum balance about the origin: sum of torques plus x cross f.
     [[nodiscard]] Eigen::Vector3d angular_imbalance() const {
@@ -115,23 +115,21 @@ TEST_CASE_TEMPLATE("parallel bond: constants are the paper's section and stiffne
     CHECK(bs.intact() == 1);
     CHECK(bs.first()[0] == 0);
     CHECK(bs.second()[0] == 1);
-    CHECK(rel_err(bs.kn_area()[0], ref.kn_area()) < formula_tol);
-    CHECK(rel_err(bs.kt_area()[0], ref.kt_area()) < formula_tol);
-    CHECK(rel_err(bs.kn_inertia()[0], ref.kn_inertia()) < formula_tol);
-    CHECK(rel_err(bs.area()[0], ref.area) < formula_tol);
-    CHECK(rel_err(bs.bend_modulus()[0], ref.inertia / ref.rb) < formula_tol);
+    CHECK(rel_err(bs.constant(floe::bond::parallel_bond::kn_area)[0], ref.kn_area()) < formula_tol);
+    CHECK(rel_err(bs.constant(floe::bond::parallel_bond::kt_area)[0], ref.kt_area()) < formula_tol);
+    CHECK(rel_err(bs.constant(floe::bond::parallel_bond::kn_inertia)[0], ref.kn_inertia()) < formula_tol);
+    CHECK(rel_err(bs.constant(floe::bond::parallel_bond::area)[0], ref.area) < formula_tol);
+    CHECK(rel_err(bs.constant(floe::bond::parallel_bond::bend_modulus)[0], ref.inertia / ref.rb) < formula_tol);
     // tau_b = 0 means tau_b = sigma_b (paper section 2.3)
-    CHECK(bs.sigma_max()[0] == doctest::Approx(1.5e6).epsilon(formula_tol));
-    CHECK(bs.tau_max()[0] == doctest::Approx(1.5e6).epsilon(formula_tol));
+    CHECK(bs.constant(floe::bond::parallel_bond::sigma_max)[0] == doctest::Approx(1.5e6).epsilon(formula_tol));
+    CHECK(bs.constant(floe::bond::parallel_bond::tau_max)[0] == doctest::Approx(1.5e6).epsilon(formula_tol));
     // twisting (3D; in 2D J = I_y + I_z of the cuboid is kept but never loaded)
-    CHECK(rel_err(bs.kt_polar()[0], ref.kt_polar()) < formula_tol);
-    CHECK(rel_err(bs.polar_modulus()[0], ref.polar / ref.rb) < formula_tol);
+    CHECK(rel_err(bs.constant(floe::bond::parallel_bond::kt_polar)[0], ref.kt_polar()) < formula_tol);
+    CHECK(rel_err(bs.constant(floe::bond::parallel_bond::polar_modulus)[0], ref.polar / ref.rb) < formula_tol);
 }
 
 TEST_CASE("parallel bond: the bond energy of a const 3D simulation compiles") {
-    // simulation::bond_energy() const calls bonds_.axis(k) on the const store, which has only the
-    // non-const overload (store/bond_store.hpp): fix by adding
-    //   std::span<const S> axis(int k) const noexcept { return axis_[k]; }
+    // simulation::bond_energy() const reads the axis from the const store's history
     CHECK(bond_energy_compiles<bonded_sim<floe::sphere3d<double>>>);
 }
 
@@ -151,7 +149,7 @@ TEST_CASE_TEMPLATE("parallel bond: axial stiffness is k_bn S_b", Dim, floe::disk
     CHECK((p.f(p.ia) + fb).norm() < zero_tol * f_expected);
     CHECK(p.tq(p.ia).norm() < zero_tol * f_expected * p.bond.lb);
     CHECK(p.tq(p.ib).norm() < zero_tol * f_expected * p.bond.lb);
-    CHECK(rel_err(p.sim.bonds().normal_force()[0], f_expected) < formula_tol);
+    CHECK(rel_err(floe_test::bond_history(p.sim.bonds(), floe_test::bond_field::normal)[0], f_expected) < formula_tol);
     CHECK(rel_err(bond_energy(p.sim), 0.5 * p.bond.kn_area() * ext * ext) < formula_tol);
 }
 
@@ -183,10 +181,10 @@ TEST_CASE_TEMPLATE("parallel bond: shear stiffness is k_bt S_b and the torques u
     CHECK(p.angular_imbalance().norm() < zero_tol * t_scale);
     // the stored shear force: 2D the component along t = z x n on the second particle
     if constexpr (Dim::dim == 2) {
-        CHECK(rel_err(-p.sim.bonds().shear_force(0)[0], ft) < tilt_tol);
+        CHECK(rel_err(-floe_test::bond_history(p.sim.bonds(), floe_test::bond_field::shear, 0)[0], ft) < tilt_tol);
     } else {
-        const Eigen::Vector3d fs(p.sim.bonds().shear_force(0)[0], p.sim.bonds().shear_force(1)[0],
-                                 p.sim.bonds().shear_force(2)[0]);
+        const Eigen::Vector3d fs(floe_test::bond_history(p.sim.bonds(), floe_test::bond_field::shear, 0)[0], floe_test::bond_history(p.sim.bonds(), floe_test::bond_field::shear, 1)[0],
+                                 floe_test::bond_history(p.sim.bonds(), floe_test::bond_field::shear, 2)[0]);
         CHECK(rel_err(-fs.dot(u), ft) < tilt_tol);
     }
     CHECK(rel_err(bond_energy(p.sim), 0.5 * ft * ft / p.bond.kt_area()) < tilt_tol);
@@ -274,12 +272,12 @@ TEST_CASE_TEMPLATE("parallel bond: the stored forces and moments turn with a rig
     auto shear = [&] {
         if constexpr (Dim::dim == 2) {
             const Eigen::Vector3d d = p.x(p.ib) - p.x(p.ia), n = d / d.norm();
-            return Eigen::Vector3d(double(bs.shear_force(0)[0]) * Eigen::Vector3d::UnitZ().cross(n));
+            return Eigen::Vector3d(double(floe_test::bond_history(bs, floe_test::bond_field::shear, 0)[0]) * Eigen::Vector3d::UnitZ().cross(n));
         } else {
-            return Eigen::Vector3d(bs.shear_force(0)[0], bs.shear_force(1)[0], bs.shear_force(2)[0]);
+            return Eigen::Vector3d(floe_test::bond_history(bs, floe_test::bond_field::shear, 0)[0], floe_test::bond_history(bs, floe_test::bond_field::shear, 1)[0], floe_test::bond_history(bs, floe_test::bond_field::shear, 2)[0]);
         }
     };
-    const double fn0 = bs.normal_force()[0];
+    const double fn0 = floe_test::bond_history(bs, floe_test::bond_field::normal)[0];
     const Eigen::Vector3d ft0 = shear(), m0 = p.stored_moment();
     REQUIRE(fn0 > 0.0);
     REQUIRE(ft0.norm() > 0.0);
@@ -304,7 +302,7 @@ TEST_CASE_TEMPLATE("parallel bond: the stored forces and moments turn with a rig
         p.sim.step();
     }
     const Eigen::Matrix3d r = Eigen::AngleAxisd(omega * dt * double(steps), axis).toRotationMatrix();
-    CHECK(rel_err(bs.normal_force()[0], fn0) < objectivity_tol);
+    CHECK(rel_err(floe_test::bond_history(bs, floe_test::bond_field::normal)[0], fn0) < objectivity_tol);
     CHECK((shear() - r * ft0).norm() < objectivity_tol * ft0.norm());
     CHECK((p.stored_moment() - r * m0).norm() < objectivity_tol * m0.norm());
 }
@@ -434,10 +432,10 @@ chain_run<Dim> run_chain(bool reverse, bool swap, bool bonds_backwards) {
     if constexpr (bond_energy_compiles<bonded_sim<Dim>>) out.energy = sim.bond_energy();
     const auto& bs = sim.bonds();
     for (std::size_t b = 0; b < bs.size(); ++b) {
-        out.max_fn = std::max(out.max_fn, std::abs(double(bs.normal_force()[b])));
+        out.max_fn = std::max(out.max_fn, std::abs(double(floe_test::bond_history(bs, floe_test::bond_field::normal)[b])));
         double ft = 0, m = 0;
-        for (int k = 0; k < bs.T; ++k) ft += double(bs.shear_force(k)[b]) * double(bs.shear_force(k)[b]);
-        for (int k = 0; k < bs.M; ++k) m += double(bs.moment(k)[b]) * double(bs.moment(k)[b]);
+        for (int k = 0; k < floe::bond::shear_dim<Dim::dim>; ++k) ft += double(floe_test::bond_history(bs, floe_test::bond_field::shear, k)[b]) * double(floe_test::bond_history(bs, floe_test::bond_field::shear, k)[b]);
+        for (int k = 0; k < Dim::rot_dim; ++k) m += double(floe_test::bond_history(bs, floe_test::bond_field::moment, k)[b]) * double(floe_test::bond_history(bs, floe_test::bond_field::moment, k)[b]);
         out.max_ft = std::max(out.max_ft, std::sqrt(ft));
         out.max_m = std::max(out.max_m, std::sqrt(m));
     }
@@ -672,7 +670,7 @@ TEST_CASE_TEMPLATE("parallel bond: compression alone never breaks a bond", Dim, 
     p.sim.step(500);
     CHECK(p.sim.breaks().empty());
     CHECK(p.sim.bonds().intact() == 1);
-    const double fn = p.sim.bonds().normal_force()[0];
+    const double fn = floe_test::bond_history(p.sim.bonds(), floe_test::bond_field::normal)[0];
     CHECK(rel_err(fn, -ref.kn_area() * closing) < formula_tol);
     CHECK(-fn / ref.area > 100.0 * strength);
     // the bond pushes the particles apart
@@ -717,7 +715,7 @@ TEST_CASE("parallel bond: a broken bond carries no force and its record names th
     CHECK(sim.breaks().size() == 1);
     CHECK(sim.bonds().size() == 1);
     CHECK(sim.bonds().intact() == 0);
-    CHECK(sim.bonds().normal_force()[0] == 0.0);
+    CHECK(floe_test::bond_history(sim.bonds(), floe_test::bond_field::normal)[0] == 0.0);
     CHECK(sim.bond_energy() == 0.0);
 }
 
@@ -759,9 +757,9 @@ struct overlapping_pair {
         const auto& bs = sim.bonds();
         const Eigen::Vector3d d = x(ib) - x(ia), n = d / d.norm();
         Eigen::Vector3d ft;
-        if constexpr (Dim::dim == 2) ft = double(bs.shear_force(0)[0]) * Eigen::Vector3d::UnitZ().cross(n);
-        else ft = {double(bs.shear_force(0)[0]), double(bs.shear_force(1)[0]), double(bs.shear_force(2)[0])};
-        return -double(bs.normal_force()[0]) * n + ft;
+        if constexpr (Dim::dim == 2) ft = double(floe_test::bond_history(bs, floe_test::bond_field::shear, 0)[0]) * Eigen::Vector3d::UnitZ().cross(n);
+        else ft = {double(floe_test::bond_history(bs, floe_test::bond_field::shear, 0)[0]), double(floe_test::bond_history(bs, floe_test::bond_field::shear, 1)[0]), double(floe_test::bond_history(bs, floe_test::bond_field::shear, 2)[0])};
+        return -double(floe_test::bond_history(bs, floe_test::bond_field::normal)[0]) * n + ft;
     }
     /// The Hertz force on b at the current overlap, E* from ice on ice (E = 1 GPa, nu = 0.3).
     [[nodiscard]] Eigen::Vector3d hertz_on_b() const {
@@ -810,7 +808,7 @@ TEST_CASE_TEMPLATE("parallel bond: a broken pair interacts by contact only", Dim
         p.sim.set_time_step(dt);
         p.sim.step();
         REQUIRE(p.sim.breaks().empty());
-        REQUIRE(p.sim.bonds().normal_force()[0] != 0.0);
+        REQUIRE(floe_test::bond_history(p.sim.bonds(), floe_test::bond_field::normal)[0] != 0.0);
         const Eigen::Vector3d fh = p.hertz_on_b();
         CHECK((p.f(p.ib) - p.bond_force_on_b() - fh).norm() < contact_tol * fh.norm());
     }

@@ -60,7 +60,8 @@ std::vector<snap::stress_tensor> bond_stress(const Sim& sim) {
         const std::size_t i = b.first()[k], j = b.second()[k];
         const double rx = double(p.x(0)[j] - p.x(0)[i]), ry = double(p.x(1)[j] - p.x(1)[i]);
         const double len = std::hypot(rx, ry), nx = rx / len, ny = ry / len, tx = -ny, ty = nx;
-        const double fn = double(b.normal_force()[k]), ft = double(b.shear_force(0)[k]);
+        using fields = floe::bond::parallel_bond::history_fields<2>;
+        const double fn = double(b.history(fields::normal)[k]), ft = double(b.history(fields::shear)[k]);
         // l (x) f, the same for both ends: (n L/2) (x) (fn n - ft t)
         const std::array<double, 4> lf{0.5 * len * nx * (fn * nx - ft * tx), 0.5 * len * nx * (fn * ny - ft * ty),
                                        0.5 * len * ny * (fn * nx - ft * tx), 0.5 * len * ny * (fn * ny - ft * ty)};

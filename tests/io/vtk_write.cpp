@@ -76,20 +76,26 @@ void particle_entries(std::FILE* f, const sim_type& sim, const std::vector<floe:
     line(f, k + "motion", {double(static_cast<int>(p.motions()[i]))});
 }
 
-/// The entries of bond b: intact, normal_force, shear_force, moment, utilisation
-/// (sigma_max / sigma_b = (F_n / S_b + |M| R_b / I) / sigma_b).
+/// The entries of bond b: intact, normal_force, shear_force, moment, utilisation (the larger
+/// of sigma_max / sigma_b = (F_n / S_b + |M| R_b / I) / sigma_b and tau_max / tau_b =
+/// (|F_t| / S_b) / tau_b).
 void bond_entries(std::FILE* f, const sim_type& sim, std::size_t b) {
     const auto& bs = sim.bonds();
     const std::string k = fmt::format("bond {} ", b);
     const bool intact = bs.alive()[b] != 0;
-    const double fn = intact ? bs.normal_force()[b] : 0.0;
-    const double ft = intact ? std::abs(bs.shear_force(0)[b]) : 0.0;
-    const double m = intact ? std::abs(bs.moment(0)[b]) : 0.0;
+    using pb = floe::bond::parallel_bond;
+    using F = pb::history_fields<2>;
+    const double fn = intact ? bs.history(F::normal)[b] : 0.0;
+    const double ft = intact ? std::abs(bs.history(F::shear)[b]) : 0.0;
+    const double m = intact ? std::abs(bs.history(F::moment)[b]) : 0.0;
+    const double area = bs.constant(pb::area)[b];
+    const double sigma = (fn / area + m / bs.constant(pb::bend_modulus)[b]) / bs.constant(pb::sigma_max)[b];
+    const double tau = (ft / area) / bs.constant(pb::tau_max)[b];
     line(f, k + "intact", {intact ? 1.0 : 0.0});
     line(f, k + "normal_force", {fn});
     line(f, k + "shear_force", {ft});
     line(f, k + "moment", {m});
-    line(f, k + "utilisation", {intact ? (fn / bs.area()[b] + m / bs.bend_modulus()[b]) / bs.sigma_max()[b] : 0.0});
+    line(f, k + "utilisation", {intact ? std::max(sigma, tau) : 0.0});
 }
 
 } // namespace
@@ -122,7 +128,8 @@ int main(int argc, char** argv) try {
     for (std::size_t b = 0; b < bs.size(); ++b) {
         if (!bs.alive()[b] && broken == bs.size()) broken = b;
         if (!bs.alive()[b]) continue;
-        if (loaded == bs.size() || std::abs(bs.normal_force()[b]) > std::abs(bs.normal_force()[loaded])) loaded = b;
+        const auto fn = bs.history(floe::bond::parallel_bond::history_fields<2>::normal);
+        if (loaded == bs.size() || std::abs(fn[b]) > std::abs(fn[loaded])) loaded = b;
     }
     if (broken == bs.size() || loaded == bs.size()) {
         std::fprintf(stderr, "need a broken and an intact bond\n");

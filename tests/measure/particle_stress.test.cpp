@@ -200,9 +200,9 @@ std::vector<pair_force> brute_force(const Sim& sim) {
         const double ri = p.radius()[i], rj = p.radius()[j];
         const Eigen::Vector3d xi = to3(p.position(i)), xj = to3(p.position(j));
         const Eigen::Vector3d n = (xj - xi).normalized();
-        Eigen::Vector3d f_on_j = -double(bs.normal_force()[b]) * n;
-        if constexpr (D == 2) f_on_j += double(bs.shear_force(0)[b]) * Eigen::Vector3d::UnitZ().cross(n);
-        else f_on_j += Eigen::Vector3d(bs.shear_force(0)[b], bs.shear_force(1)[b], bs.shear_force(2)[b]);
+        Eigen::Vector3d f_on_j = -double(floe_test::bond_history(bs, floe_test::bond_field::normal)[b]) * n;
+        if constexpr (D == 2) f_on_j += double(floe_test::bond_history(bs, floe_test::bond_field::shear, 0)[b]) * Eigen::Vector3d::UnitZ().cross(n);
+        else f_on_j += Eigen::Vector3d(floe_test::bond_history(bs, floe_test::bond_field::shear, 0)[b], floe_test::bond_history(bs, floe_test::bond_field::shear, 1)[b], floe_test::bond_history(bs, floe_test::bond_field::shear, 2)[b]);
         out.push_back({i, j, -f_on_j, (rj * xi + ri * xj) / (ri + rj), false, false});
     }
     return out;
@@ -280,7 +280,7 @@ TEST_CASE_TEMPLATE("particle stress: a stretched bond gives F a_i n n / V_i at b
         const double rb = std::min(r0, r1);
         const double area = D == 2 ? 2.0 * rb * floe_test::thickness : pi * rb * rb;
         const double force = bond_modulus / (r0 + r1) * area * stretch;
-        REQUIRE(rel_err(sim.bonds().normal_force()[0], force) < roundoff_tol);
+        REQUIRE(rel_err(floe_test::bond_history(sim.bonds(), floe_test::bond_field::normal)[0], force) < roundoff_tol);
 
         // the bond centre divides the stretched length (r0 + r1 + stretch) in the ratio of the radii
         const double s = (r0 + r1 + stretch) / (r0 + r1);

@@ -28,9 +28,9 @@ std::vector<double> state_of(const Sim& sim) {
         for (auto t : p.torque(k)) out.push_back(double(t));
     }
     if constexpr (Sim::has_bonds) {
-        for (auto f : sim.bonds().normal_force()) out.push_back(double(f));
-        for (int k = 0; k < Sim::bond_store_type::T; ++k)
-            for (auto f : sim.bonds().shear_force(k)) out.push_back(double(f));
+        for (auto f : floe_test::bond_history(sim.bonds(), floe_test::bond_field::normal)) out.push_back(double(f));
+        for (int k = 0; k < floe::bond::shear_dim<Sim::D>; ++k)
+            for (auto f : floe_test::bond_history(sim.bonds(), floe_test::bond_field::shear, k)) out.push_back(double(f));
     }
     return out;
 }

@@ -626,7 +626,7 @@ TEST_SUITE("stability") {
         sim.add_bond(a, b);
         const std::size_t i = sim.particles().index_of(b);
         const double x0 = sim.particles().x(0)[i];
-        const double k = sim.bonds().kn_area()[0], m = sim.particles().mass()[i];
+        const double k = sim.bonds().constant(floe::bond::parallel_bond::kn_area)[0], m = sim.particles().mass()[i];
         CHECK(rel_err(m, floe_test::analytic_mass<Dim>(920.0, r)) < 1e-12);
         const double omega = std::sqrt(k / m);
         const double dt = sim.set_time_step_fraction(0.1);

@@ -2,11 +2,16 @@
 /// @file
 /// Concept conformance of the policies, checked at compile time (positive and negative): a
 /// policy that breaks its concept must fail here, not in a loop deep inside simulation<>.
+#include "../support/test_support.hpp"
+
 #include <floe/floe.hpp>
+#include <floe/io/checkpoint.hpp>
 
 #include <doctest/doctest.h>
 
+#include <filesystem>
 #include <type_traits>
+#include <vector>
 
 namespace {
 
@@ -68,36 +73,90 @@ static_assert(floe::ContactLaw<no_contact, sphere3d<double>>);
 static_assert(!floe::ContactLaw<hertz, int>); // a law needs a valid dimension
 static_assert(!floe::ContactLaw<int, disk2d<double>>);
 
-/// A complete hand-written law: the positive control for the negative cases below.
+/// The smallest complete law: a linear normal spring of 1 N/m and nothing else (no history
+/// numbers used, no couple, no damping). The optional members take their defaults.
 struct toy_law {
     static constexpr bool enabled = true;
-    template <class S>
-    floe::contact::contact_coeffs<S> coefficients(S d, const floe::contact::pair_props<S>&) const noexcept {
-        return {d, S(0), S(0), S(0)};
+    template <class V, int D, int R>
+    floe::contact::contact_force<V, D, R> force(const floe::contact::kinematics<V, D, R>& k, V*) const noexcept {
+        floe::contact::contact_force<V, D, R> f{};
+        f.normal = k.delta;
+        for (int c = 0; c < D; ++c) f.tangential[c] = V(0.0);
+        f.damping = V(0.0);
+        f.sliding = k.delta < V(0.0);
+        return f;
     }
     template <class S>
-    S friction() const noexcept { return S(0); }
+    S normal_energy(S delta, const floe::contact::pair_props<S>&) const noexcept { return S(0.5) * delta * delta; }
     template <class S>
     floe::contact::stiffness_bound<S> reference_stiffness(const floe::contact::pair_props<S>&, S) const noexcept {
         return {S(1), S(0)};
     }
-    double damping_ratio() const noexcept { return 0.0; }
 };
 static_assert(floe::ContactLaw<toy_law, disk2d<double>>);
 static_assert(floe::ContactLaw<toy_law, sphere3d<float>>);
+static_assert(floe::contact::history_size_of<toy_law, 2, 1> == 2); // default: a tangential spring
+static_assert(!floe::contact::has_couples<toy_law>);
 
-/// toy_law without `coefficients`.
-struct missing_coefficients {
+/// A law with every optional member: one number of history (the time it has been touching),
+/// a couple, a spring energy and a damping ratio, and its own serialisation.
+struct full_toy_law : toy_law {
+    template <int D, int R>
+    static constexpr int history_size = 1;
+    static constexpr bool couples = true;
+    std::vector<double> log; // not trivially copyable: serialize() says what a checkpoint keeps
+    template <class V, int D, int R>
+    floe::contact::contact_force<V, D, R> force(const floe::contact::kinematics<V, D, R>& k, V* h) const noexcept {
+        auto f = toy_law::force(k, h);
+        h[0] = h[0] + k.dt;
+        for (int c = 0; c < R; ++c) f.couple[c] = V(1e-3) * h[0];
+        return f;
+    }
+    template <class V, int D, int R>
+    V spring_energy(const floe::contact::kinematics<V, D, R>&, const V* h) const noexcept { return h[0]; }
+    double damping_ratio() const noexcept { return 0.25; }
+    template <class Archive>
+    void serialize(Archive& ar) { ar(log); }
+};
+static_assert(floe::ContactLaw<full_toy_law, disk2d<double>>);
+static_assert(floe::ContactLaw<full_toy_law, sphere3d<double>>);
+static_assert(floe::contact::history_size_of<full_toy_law, 3, 3> == 1);
+static_assert(floe::contact::has_couples<full_toy_law>);
+
+/// toy_law without `force`.
+struct missing_force {
     static constexpr bool enabled = true;
     template <class S>
-    S friction() const noexcept { return S(0); }
+    S normal_energy(S delta, const floe::contact::pair_props<S>&) const noexcept { return delta; }
     template <class S>
     floe::contact::stiffness_bound<S> reference_stiffness(const floe::contact::pair_props<S>&, S) const noexcept {
         return {S(1), S(0)};
     }
-    double damping_ratio() const noexcept { return 0.0; }
 };
-static_assert(!floe::ContactLaw<missing_coefficients, disk2d<double>>);
+static_assert(!floe::ContactLaw<missing_force, disk2d<double>>);
+
+/// toy_law without `normal_energy`: the energy ledger could not count its springs.
+struct missing_energy {
+    static constexpr bool enabled = true;
+    template <class V, int D, int R>
+    floe::contact::contact_force<V, D, R> force(const floe::contact::kinematics<V, D, R>& k, V* h) const noexcept {
+        return toy_law{}.force(k, h);
+    }
+    template <class S>
+    floe::contact::stiffness_bound<S> reference_stiffness(const floe::contact::pair_props<S>&, S) const noexcept {
+        return {S(1), S(0)};
+    }
+};
+static_assert(!floe::ContactLaw<missing_energy, disk2d<double>>);
+
+/// A `force` for the scalar only: the SIMD loop calls it on packs too.
+struct scalar_only_force : toy_law {
+    floe::contact::contact_force<double, 2, 1> force(const floe::contact::kinematics<double, 2, 1>& k,
+                                                     double* h) const noexcept {
+        return toy_law::force(k, h);
+    }
+};
+static_assert(!floe::ContactLaw<scalar_only_force, disk2d<double>>);
 
 /// Claims to be enabled but provides nothing.
 struct enabled_but_empty {
@@ -110,19 +169,19 @@ static_assert(!floe::ContactLaw<enabled_but_empty, sphere3d<double>>);
 struct no_flag {};
 static_assert(!floe::ContactLaw<no_flag, disk2d<double>>);
 
-/// `coefficients` that may throw: the loop is noexcept, so the law must be too.
-struct throwing_coefficients : toy_law {
-    template <class S>
-    floe::contact::contact_coeffs<S> coefficients(S d, const floe::contact::pair_props<S>&) const {
-        return {d, S(0), S(0), S(0)};
+/// `force` that may throw: the loop is noexcept, so the law must be too.
+struct throwing_force : toy_law {
+    template <class V, int D, int R>
+    floe::contact::contact_force<V, D, R> force(const floe::contact::kinematics<V, D, R>& k, V* h) const {
+        return toy_law::force(k, h);
     }
 };
-static_assert(!floe::ContactLaw<throwing_coefficients, disk2d<double>>);
+static_assert(!floe::ContactLaw<throwing_force, disk2d<double>>);
 
-/// `coefficients` returning the wrong type.
+/// `force` returning the wrong type.
 struct wrong_return : toy_law {
-    template <class S>
-    double coefficients(S d, const floe::contact::pair_props<S>&) const noexcept { return double(d); }
+    template <class V, int D, int R>
+    V force(const floe::contact::kinematics<V, D, R>& k, V*) const noexcept { return k.delta; }
 };
 static_assert(!floe::ContactLaw<wrong_return, disk2d<double>>);
 
@@ -132,6 +191,12 @@ struct scalar_reference_stiffness : toy_law {
     S reference_stiffness(const floe::contact::pair_props<S>&, S) const noexcept { return S(1); }
 };
 static_assert(!floe::ContactLaw<scalar_reference_stiffness, disk2d<double>>);
+
+/// Not trivially copyable and no `serialize`: a checkpoint could not hold it.
+struct uncheckpointable : toy_law {
+    std::vector<double> table;
+};
+static_assert(!floe::ContactLaw<uncheckpointable, disk2d<double>>);
 
 // --- BondLaw -----------------------------------------------------------------------------
 static_assert(floe::BondLaw<no_bond, disk2d<double>>);
@@ -182,7 +247,7 @@ static_assert(std::is_same_v<ice3f::integrator, symplectic_euler>);
 static_assert(std::is_same_v<floe::model<disk2d<double>, no_contact, no_bond>::integrator, velocity_verlet>);
 static_assert(makes_model<disk2d<double>, no_contact, no_bond, velocity_verlet>);
 static_assert(!makes_model<int, hertz, no_bond, velocity_verlet>);
-static_assert(!makes_model<disk2d<double>, missing_coefficients, no_bond, velocity_verlet>);
+static_assert(!makes_model<disk2d<double>, missing_force, no_bond, velocity_verlet>);
 static_assert(!makes_model<disk2d<double>, hertz, hertz, velocity_verlet>);
 static_assert(!makes_model<disk2d<double>, hertz, no_bond, no_before_force>);
 
@@ -212,5 +277,34 @@ TEST_CASE("concepts: policies conform at run time too") {
     sim.step();
     CHECK(sim.contact_count() == 1);
     CHECK(sim.particles().force(1)[0] == doctest::Approx(0.005).epsilon(1e-6));
+}
+
+TEST_CASE_TEMPLATE("concepts: a law with every optional member steps with the ledger and checkpoints", Dim,
+                   disk2d<double>, sphere3d<double>) {
+    using Sim = floe::simulation<floe::model<Dim, full_toy_law, no_bond, velocity_verlet, floe::track_energy>>;
+    Sim sim(floe_test::make_dimension<Dim>(), full_toy_law{});
+    sim.add_material({});
+    floe::particle_spec<Dim> p;
+    p.radius = 0.01;
+    sim.add_particle(p);
+    p.position[0] = 0.015;
+    sim.add_particle(p);
+    sim.set_time_step(1e-4);
+    sim.step(10);
+    // the history counted the ten steps; the couple turned the particles (R components)
+    CHECK(sim.history_at(0)[0] == doctest::Approx(1e-3).epsilon(1e-9));
+    CHECK(sim.particles().torque(Dim::rot_dim - 1)[1] != 0.0);
+    const auto e = sim.energy();
+    CHECK(e.contact_elastic > 0.0);
+    const auto path = std::filesystem::temp_directory_path() / "floe_full_toy_law.ckpt";
+    floe::io::save_checkpoint(path, sim);
+    Sim restored(floe_test::make_dimension<Dim>(), full_toy_law{});
+    floe::io::load_checkpoint(path, restored);
+    std::filesystem::remove(path);
+    sim.step(5);
+    restored.step(5);
+    CHECK(restored.history_at(0)[0] == sim.history_at(0)[0]);
+    CHECK(restored.particles().x(0)[1] == sim.particles().x(0)[1]);
+    CHECK(restored.energy().residual() == sim.energy().residual());
 }
 }

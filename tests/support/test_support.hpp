@@ -5,6 +5,8 @@
 /// the gathered positions the neighbour lists take.
 #pragma once
 
+#include "bond_fields.hpp"
+
 #include <floe/floe.hpp>
 
 #include <array>

@@ -22,6 +22,7 @@
 #include <floe/concepts/contact_law.hpp>
 #include <floe/contact/pair.hpp>
 #include <floe/contact/restitution.hpp>
+#include <floe/contact/spring_dashpot.hpp>
 #include <floe/core/disk2d.hpp>
 #include <floe/core/error.hpp>
 #include <floe/core/sphere3d.hpp>
@@ -50,13 +51,28 @@ struct hertz {
 
     [[nodiscard]] const parameters& params() const noexcept { return p_; }
 
-    template <class S>
-    [[nodiscard]] contact_coeffs<S> coefficients(S delta, const pair_props<S>& p) const noexcept {
-        const S a = std::sqrt(p.r_eff * delta);
-        const S sn = S(2) * p.e_eff * a;
-        const S st = S(8) * p.g_eff * a;
-        const S c = static_cast<S>(c_);
-        return {S(2) / S(3) * sn * delta, c * std::sqrt(sn * p.m_eff), st, c * std::sqrt(st * p.m_eff)};
+    template <class V>
+    [[nodiscard]] contact_coeffs<V> coefficients(V delta, const pair_props<V>& p) const noexcept {
+        using S = lane_scalar<V>;
+        using std::sqrt;
+        const V a = sqrt(p.r_eff * delta);
+        const V sn = V(S(2)) * p.e_eff * a;
+        const V st = V(S(8)) * p.g_eff * a;
+        const V c(static_cast<S>(c_));
+        return {V(S(2) / S(3)) * sn * delta, c * sqrt(sn * p.m_eff), st, c * sqrt(st * p.m_eff)};
+    }
+
+    /// The contact force (contact/spring_dashpot.hpp); history: the tangential spring.
+    template <class V, int D, int R>
+    [[nodiscard]] contact_force<V, D, R> force(const kinematics<V, D, R>& k, V* history) const noexcept {
+        return spring_dashpot(k, coefficients(k.delta, k.props), V(friction<lane_scalar<V>>()), history);
+    }
+
+    /// Energy of the tangential spring at the current Mindlin stiffness, k_t |xi|^2 / 2, J
+    /// (not a potential: k_t changes with the overlap; see core/energy.hpp).
+    template <class V, int D, int R>
+    [[nodiscard]] V spring_energy(const kinematics<V, D, R>& k, const V* history) const noexcept {
+        return tangential_spring_energy(coefficients(k.delta, k.props).k_t, history, D);
     }
 
     template <class S>

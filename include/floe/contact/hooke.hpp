@@ -19,6 +19,7 @@
 #include <floe/concepts/contact_law.hpp>
 #include <floe/contact/pair.hpp>
 #include <floe/contact/restitution.hpp>
+#include <floe/contact/spring_dashpot.hpp>
 #include <floe/core/disk2d.hpp>
 #include <floe/core/error.hpp>
 #include <floe/core/sphere3d.hpp>
@@ -52,20 +53,31 @@ struct hooke {
     [[nodiscard]] const parameters& params() const noexcept { return p_; }
 
     /// k_n of a pair, N/m.
-    template <class S>
-    [[nodiscard]] S normal_stiffness(const pair_props<S>& p) const noexcept {
-        if (p_.stiffness > 0.0) return static_cast<S>(p_.stiffness);
-        const S v = static_cast<S>(p_.characteristic_velocity);
-        const S sr = std::sqrt(p.r_eff);
-        return S(16) / S(15) * sr * p.e_eff * std::pow(S(15) * p.m_eff * v * v / (S(16) * sr * p.e_eff), S(0.2));
+    template <class V>
+    [[nodiscard]] V normal_stiffness(const pair_props<V>& p) const noexcept {
+        using S = lane_scalar<V>;
+        using std::pow;
+        using std::sqrt;
+        if (p_.stiffness > 0.0) return V(static_cast<S>(p_.stiffness));
+        const V v(static_cast<S>(p_.characteristic_velocity));
+        const V sr = sqrt(p.r_eff);
+        return V(S(16) / S(15)) * sr * p.e_eff * pow(V(S(15)) * p.m_eff * v * v / (V(S(16)) * sr * p.e_eff), V(S(0.2)));
     }
 
-    template <class S>
-    [[nodiscard]] contact_coeffs<S> coefficients(S delta, const pair_props<S>& p) const noexcept {
-        const S kn = normal_stiffness(p);
-        const S kt = static_cast<S>(p_.kt_ratio) * kn;
-        const S z2 = S(2) * static_cast<S>(zeta_);
-        return {kn * delta, z2 * std::sqrt(kn * p.m_eff), kt, z2 * std::sqrt(kt * p.m_eff)};
+    template <class V>
+    [[nodiscard]] contact_coeffs<V> coefficients(V delta, const pair_props<V>& p) const noexcept {
+        using S = lane_scalar<V>;
+        using std::sqrt;
+        const V kn = normal_stiffness(p);
+        const V kt = V(static_cast<S>(p_.kt_ratio)) * kn;
+        const V z2(S(2) * static_cast<S>(zeta_));
+        return {kn * delta, z2 * sqrt(kn * p.m_eff), kt, z2 * sqrt(kt * p.m_eff)};
+    }
+
+    /// The contact force (contact/spring_dashpot.hpp); history: the tangential spring.
+    template <class V, int D, int R>
+    [[nodiscard]] contact_force<V, D, R> force(const kinematics<V, D, R>& k, V* history) const noexcept {
+        return spring_dashpot(k, coefficients(k.delta, k.props), V(friction<lane_scalar<V>>()), history);
     }
 
     template <class S>
@@ -82,6 +94,12 @@ struct hooke {
     template <class S>
     [[nodiscard]] S normal_energy(S delta, const pair_props<S>& p) const noexcept {
         return S(0.5) * normal_stiffness(p) * delta * delta;
+    }
+
+    /// Energy of the tangential spring, k_t |xi|^2 / 2, J.
+    template <class V, int D, int R>
+    [[nodiscard]] V spring_energy(const kinematics<V, D, R>& k, const V* history) const noexcept {
+        return tangential_spring_energy(coefficients(k.delta, k.props).k_t, history, D);
     }
 
     [[nodiscard]] double damping_ratio() const noexcept { return zeta_; }

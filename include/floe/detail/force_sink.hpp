@@ -27,11 +27,12 @@
 namespace floe::detail {
 
 /// Each listed pair's contact forces at the last evaluation, for the energy ledger: the
-/// normal dashpot's force, the tangential force and the tangential spring's energy, by
-/// neighbour-list slot.
-template <class S, int D>
+/// normal dashpot's force, the tangential force, the law's couple (C components: 0 for a law
+/// without couples) and the energy in the law's springs, by neighbour-list slot.
+template <class S, int D, int C = 0>
 struct contact_memory {
     std::array<std::vector<S>, D> ft;
+    std::array<std::vector<S>, C> couple;
     std::vector<S> fd, spring;
 
     /// After a neighbour rebuild: slot k takes the old slot prev[k] (npos: a new pair, zeros).
@@ -46,16 +47,18 @@ struct contact_memory {
                 if (prev[k] != npos && prev[k] < old.size()) v[k] = old[prev[k]];
         };
         for (auto& v : ft) move(v);
+        for (auto& v : couple) move(v);
         move(fd);
         move(spring);
     }
     /// For checkpoints (io/checkpoint.hpp).
     template <class Archive>
     void serialize(Archive& ar) {
-        ar(ft)(fd)(spring);
+        ar(ft)(couple)(fd)(spring);
     }
     void clear(std::size_t n) {
         for (auto& v : ft) v.assign(n, S(0));
+        for (auto& v : couple) v.assign(n, S(0));
         fd.assign(n, S(0));
         spring.assign(n, S(0));
     }
@@ -70,30 +73,31 @@ private:
 /// which is how velocity Verlet moves the particles under it, so the tally is second order in
 /// dt (a contact's dashpot alone, taken as gamma v^2 dt, is first order and off by ~0.5 % in a
 /// collision at a fiftieth of the critical step).
-template <bool On, class S = double, int D = 2>
+template <bool On, class S = double, int D = 2, int C = 0>
 struct dissipation_tally {
     static constexpr bool tracks_energy = false;
     void release(std::size_t) noexcept {}
 };
-template <class S, int D>
-struct dissipation_tally<true, S, D> {
+template <class S, int D, int C>
+struct dissipation_tally<true, S, D, C> {
     static constexpr bool tracks_energy = true;
     double damping = 0.0;  ///< dashpots, J
     double friction = 0.0; ///< Coulomb slip, and tangential springs dropped when their contact opens, J
-    contact_memory<S, D>* memory = nullptr;
+    contact_memory<S, D, C>* memory = nullptr;
     /// Pair k does not touch (any more): the energy its tangential spring held is lost.
     void release(std::size_t k) noexcept {
         auto& m = *memory;
         if (m.fd[k] == S(0) && m.spring[k] == S(0)) return; // most listed pairs (a touching one sets fd)
         friction += double(m.spring[k]);
         for (auto& v : m.ft) v[k] = S(0);
+        for (auto& v : m.couple) v[k] = S(0);
         m.fd[k] = m.spring[k] = S(0);
     }
 };
 
 /// Adds each force and torque to the particles at once.
-template <class Dim, bool Energy = false>
-struct scatter_sink : dissipation_tally<Energy, typename Dim::scalar, Dim::dim> {
+template <class Dim, bool Energy = false, int C = 0>
+struct scatter_sink : dissipation_tally<Energy, typename Dim::scalar, Dim::dim, C> {
     using S = typename Dim::scalar;
     static constexpr int D = Dim::dim;
     static constexpr int R = Dim::rot_dim;
@@ -155,8 +159,8 @@ private:
 };
 
 /// Keeps each contact's and bond's forces in `item_forces`, for `gather_forces`.
-template <class Dim, bool Energy = false>
-struct slot_sink : dissipation_tally<Energy, typename Dim::scalar, Dim::dim> {
+template <class Dim, bool Energy = false, int C = 0>
+struct slot_sink : dissipation_tally<Energy, typename Dim::scalar, Dim::dim, C> {
     using S = typename Dim::scalar;
     static constexpr int D = Dim::dim;
     static constexpr int R = Dim::rot_dim;

@@ -31,6 +31,7 @@ struct pack2_mask {
     bool m[2];
     [[nodiscard]] bool lane(int l) const noexcept { return m[l]; }
     [[nodiscard]] bool any() const noexcept { return m[0] || m[1]; }
+    friend bool any(pack2_mask a) noexcept { return a.any(); }
     friend pack2_mask operator&(pack2_mask a, pack2_mask b) noexcept { return {{a.m[0] && b.m[0], a.m[1] && b.m[1]}}; }
     friend pack2_mask operator|(pack2_mask a, pack2_mask b) noexcept { return {{a.m[0] || b.m[0], a.m[1] || b.m[1]}}; }
     [[nodiscard]] static pack2_mask from(bool a, bool b) noexcept { return {{a, b}}; }
@@ -83,6 +84,7 @@ struct pack2_mask<double> {
     __m128d m;
     [[nodiscard]] bool lane(int l) const noexcept { return (_mm_movemask_pd(m) >> l) & 1; }
     [[nodiscard]] bool any() const noexcept { return _mm_movemask_pd(m) != 0; }
+    friend bool any(pack2_mask a) noexcept { return a.any(); }
     friend pack2_mask operator&(pack2_mask a, pack2_mask b) noexcept { return {_mm_and_pd(a.m, b.m)}; }
     friend pack2_mask operator|(pack2_mask a, pack2_mask b) noexcept { return {_mm_or_pd(a.m, b.m)}; }
     [[nodiscard]] static pack2_mask from(bool a, bool b) noexcept {
@@ -135,6 +137,7 @@ struct pack2_mask<float> {
     __m128 m;
     [[nodiscard]] bool lane(int l) const noexcept { return (_mm_movemask_ps(m) >> l) & 1; }
     [[nodiscard]] bool any() const noexcept { return (_mm_movemask_ps(m) & 3) != 0; }
+    friend bool any(pack2_mask a) noexcept { return a.any(); }
     friend pack2_mask operator&(pack2_mask a, pack2_mask b) noexcept { return {_mm_and_ps(a.m, b.m)}; }
     friend pack2_mask operator|(pack2_mask a, pack2_mask b) noexcept { return {_mm_or_ps(a.m, b.m)}; }
     [[nodiscard]] static pack2_mask from(bool a, bool b) noexcept {
@@ -189,5 +192,11 @@ struct pack2<float> {
 };
 
 #endif
+
+/// a^b lane by lane (std::pow: no packed form; laws that need it pay for two calls).
+template <class S>
+[[nodiscard]] inline pack2<S> pow(pack2<S> a, pack2<S> b) noexcept {
+    return pack2<S>(std::pow(a.lane(0), b.lane(0)), std::pow(a.lane(1), b.lane(1)));
+}
 
 } // namespace floe::detail

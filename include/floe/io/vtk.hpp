@@ -229,7 +229,6 @@ template <class Sim>
 [[nodiscard]] std::string bonds_vtp(const Sim& sim) {
     using namespace vtk_detail;
     using S = typename Sim::scalar;
-    using law = typename Sim::bond_law;
     const auto& p = sim.particles();
     const auto& bs = sim.bonds();
     const std::size_t nb = bs.size();
@@ -242,29 +241,24 @@ template <class Sim>
         lines[2 * b + 1] = std::int64_t(j);
         intact[b] = bs.alive()[b] ? 1 : 0;
         if (!bs.alive()[b]) continue;
-        const S fn = bs.normal_force()[b];
-        S ft = S(0), mb = S(0), mtw = S(0);
-        if constexpr (Sim::D == 2) {
-            ft = std::abs(bs.shear_force(0)[b]);
-            mb = std::abs(bs.moment(0)[b]);
-        } else {
-            // the bending part of the moment: across the current axis
-            typename Sim::vector n = p.position(j) - p.position(i), f, m;
-            n /= n.norm();
-            for (int c = 0; c < 3; ++c) {
-                f[c] = bs.shear_force(c)[b];
-                m[c] = bs.moment(c)[b];
-            }
-            mtw = m.dot(n);
-            ft = f.norm();
-            mb = (m - mtw * n).norm();
-            mtw = std::abs(mtw);
-        }
-        const auto st = law::stress(fn, ft, mb, mtw, bs.area()[b], bs.bend_modulus()[b], bs.polar_modulus()[b]);
-        normal[b] = double(fn);
-        shear[b] = double(ft);
-        moment[b] = double(mb);
-        utilisation[b] = double(st.sigma) / double(bs.sigma_max()[b]);
+        // the law's loads and break test along the current axis
+        const typename Sim::vector d = p.position(j) - p.position(i);
+        S n[Sim::D];
+        for (int c = 0; c < Sim::D; ++c) n[c] = d[c] / d.norm();
+        const auto c = bs.constants_of(b);
+        const auto h = bs.history_of(b);
+        const bond::kinematics<S, Sim::D, Sim::R> k{};
+        const auto f = sim.bond().force(k, c.data(), h.data());
+        double shear2 = 0.0;
+        for (int q = 0; q < bond::shear_dim<Sim::D>; ++q) shear2 += double(f.shear[q]) * double(f.shear[q]);
+        double along = 0.0, all2 = 0.0; // the bending part of the moment: across the current axis
+        for (int q = 0; q < Sim::R; ++q) all2 += double(f.moment[q]) * double(f.moment[q]);
+        if constexpr (Sim::D == 3)
+            for (int q = 0; q < 3; ++q) along += double(f.moment[q]) * double(n[q]);
+        normal[b] = double(f.normal);
+        shear[b] = std::sqrt(shear2);
+        moment[b] = std::sqrt(std::max(0.0, all2 - along * along));
+        utilisation[b] = double(sim.bond().check(n, c.data(), h.data()).utilisation);
     }
     std::string out;
     open_document(out);

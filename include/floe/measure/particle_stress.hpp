@@ -30,8 +30,9 @@
 /// evaluates them at the stored velocities; velocity Verlet at the half step, recovered here as
 /// v_{n+1/2} = v_{n+1} - (dt/2) F_{n+1} / m (and the same for the spin) from the stored forces,
 /// which are the ones its last kick used; any other integrator is read at the stored velocities.
-/// A spring that sits at the Coulomb cap (within `slide_tolerance`) marks a sliding pair, whose
-/// force is the capped spring alone; a sticking pair adds the tangential dashpot.
+/// Each pair's force is its law's `force` on the stored state (kinematics::dt = 0, on a copy of
+/// the history): a spring that the step cut to the Coulomb cap is still taken as sliding (see
+/// contact/spring_dashpot.hpp). A law's couples enter no Cauchy stress, as bond moments do not.
 ///
 /// The state read is that after a step: positions, neighbour list and springs of the last force
 /// evaluation. Between editing particles by hand and the next step, the list and the springs
@@ -39,6 +40,7 @@
 /// bond broke in the last step counts its contact here, though that step still skipped it.
 #pragma once
 
+#include <floe/bond/kinematics.hpp>
 #include <floe/contact/pair.hpp>
 #include <floe/core/material.hpp>
 #include <floe/core/math.hpp>
@@ -60,11 +62,6 @@ namespace floe::measure {
 using stress_tensor = std::array<double, 9>;
 
 namespace particle_stress_detail {
-
-/// Relative distance of a stored spring's force from the Coulomb cap below which the pair is
-/// taken as sliding: the step cuts a sliding spring to the cap exactly, up to a few ulp.
-template <class S>
-inline constexpr S slide_tolerance = S(64) * std::numeric_limits<S>::epsilon();
 
 /// t += sym(r (x) f), in double.
 template <class V>
@@ -139,7 +136,7 @@ void contact_terms(const Sim& sim, Add&& add) {
     const auto mat = p.material_index();
     const auto& mats = p.materials();
     const auto& law = sim.contact();
-    const S mu = law.template friction<S>();
+    constexpr int R = Sim::R;
     for (std::size_t i = 0; i < rows; ++i)
         for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
             const std::size_t j = nb[k];
@@ -150,38 +147,35 @@ void contact_terms(const Sim& sim, Add&& add) {
             const S dist = std::sqrt(dist2);
             const V n = d / dist;
             const S delta = rsum - dist;
-            const S ai = rad[i] - S(0.5) * delta, aj = rad[j] - S(0.5) * delta;
             const auto mod = combine(mats[mat[i]], mats[mat[j]]);
             const contact::pair_props<S> props{rad[i] * rad[j] / rsum,
                                                floe::detail::effective_mass(im[i], im[j], mass[i], mass[j]),
                                                mod.e_eff, mod.g_eff};
-            const auto cf = law.coefficients(delta, props);
-
-            // v_rel = (v_j - v_i) - u x n, u = a_i w_i + a_j w_j
+            // the kinematics the step saw, and the law's force on its stored state (dt = 0)
+            auto kin = sim.resting_kinematics(i, j, delta, props, n);
             V vrel = vel.velocity(j) - vel.velocity(i);
             if constexpr (D == 2) {
-                const S u = ai * vel.w[0][i] + aj * vel.w[0][j];
+                const S u = kin.a_i * vel.w[0][i] + kin.a_j * vel.w[0][j];
                 vrel[0] += u * n[1];
                 vrel[1] -= u * n[0];
             } else {
                 S u[3];
-                for (int c = 0; c < 3; ++c) u[c] = ai * vel.w[std::size_t(c)][i] + aj * vel.w[std::size_t(c)][j];
+                for (int c = 0; c < 3; ++c)
+                    u[c] = kin.a_i * vel.w[std::size_t(c)][i] + kin.a_j * vel.w[std::size_t(c)][j];
                 vrel[0] -= u[1] * n[2] - u[2] * n[1];
                 vrel[1] -= u[2] * n[0] - u[0] * n[2];
                 vrel[2] -= u[0] * n[1] - u[1] * n[0];
             }
-            const S vn = vrel.dot(n);
-            const V vt = vrel - vn * n;
-            const S fn = cf.f_elastic - cf.gamma_n * vn;
+            kin.v_n = vrel.dot(n);
+            for (int c = 0; c < D; ++c) kin.v_t[c] = vrel[c] - kin.v_n * n[c];
+            for (int c = 0; c < R; ++c) kin.w_rel[c] = vel.w[std::size_t(c)][j] - vel.w[std::size_t(c)][i];
+            auto h = sim.history_at(k);
+            const auto f = law.force(kin, h.data());
 
-            const V spring = -cf.k_t * sim.tangential_displacement(k);
-            const S cap = mu * std::max(fn, S(0));
-            const bool sliding = cap - spring.norm() <= slide_tolerance<S> * cap;
-            const V ft = sliding ? spring : V(spring - cf.gamma_t * vt);
-
-            const V fj = fn * n + ft;
-            add(i, V(ai * n), V(-fj));
-            add(j, V(-aj * n), fj);
+            V fj = f.normal * n;
+            for (int c = 0; c < D; ++c) fj[c] += f.tangential[c];
+            add(i, V(kin.a_i * n), V(-fj));
+            add(j, V(-kin.a_j * n), fj);
         }
 }
 
@@ -201,11 +195,14 @@ void bond_terms(const Sim& sim, Add&& add) {
         if (!(dist > S(0))) continue;
         const V n = d / dist;
         const S s = dist / (rad[i] + rad[j]);
-        V fj = -bs.normal_force()[b] * n;
+        const auto c = bs.constants_of(b);
+        const auto h = bs.history_of(b);
+        const auto f = sim.bond().force(bond::kinematics<S, Sim::D, Sim::R>{}, c.data(), h.data());
+        V fj = -f.normal * n;
         if constexpr (Sim::D == 2) {
-            fj += bs.shear_force(0)[b] * V(-n[1], n[0]);
+            fj += f.shear[0] * V(-n[1], n[0]);
         } else {
-            for (int c = 0; c < 3; ++c) fj[c] += bs.shear_force(c)[b];
+            for (int q = 0; q < 3; ++q) fj[q] += f.shear[q];
         }
         add(i, V(rad[i] * s * n), V(-fj));
         add(j, V(-rad[j] * s * n), fj);

@@ -1,14 +1,11 @@
 // SPDX-License-Identifier: MIT
 /// @file
-/// Structure-of-arrays bond store: the pair, the constants a bond law derived for it once, and
-/// the history the law accumulates (forces and moments start at zero and grow by increments).
-///
-/// Hot state per bond, double 2D: i, j (8 B), four stiffnesses (32 B), section and strengths
-/// (5 x 8 B), normal force, shear force, moment (24 B), alive flag and slot: 109 B. 3D adds the
-/// shear force and moment vectors and the previous bond axis (7 x 8 B more).
+/// Structure-of-arrays bond store: the pair, NC constants the bond law derived for it once and
+/// NH numbers of history the law accumulates, one array per field (the law names the fields;
+/// bond/parallel_bond.hpp lists its own and their sizes).
 ///
 /// Broken bonds stay in the arrays with `alive = 0` (so indices are stable during a run); they
-/// carry no force. Spans go stale when a bond is added.
+/// carry no force and their history is cleared. Spans go stale when a bond is added.
 #pragma once
 
 #include <algorithm>
@@ -20,50 +17,24 @@
 
 namespace floe {
 
-/// Constants of one bond, derived by the bond law when the bond is made.
-template <class S>
-struct bond_constants {
-    S kn_area;    ///< k_bn S_b, N/m
-    S kt_area;    ///< k_bt S_b, N/m
-    S kn_inertia; ///< k_bn I (bending), N m / rad
-    S kt_polar;   ///< k_bt J (twisting), N m / rad
-    S area;       ///< S_b, m^2
-    S bend_modulus; ///< I / R_b: |M| / this is the bending stress, m^3
-    S polar_modulus; ///< J / R_b, m^3
-    S sigma_max;  ///< tensile strength, Pa
-    S tau_max;    ///< shear strength, Pa
-};
-
-template <class S, int D>
+template <class S, int NC, int NH>
 class bond_store {
 public:
-    static constexpr int T = D == 2 ? 1 : 3; ///< shear-force components (local scalar in 2D)
-    static constexpr int M = D == 2 ? 1 : 3; ///< moment components
-    static constexpr int A = D == 2 ? 0 : 3; ///< stored axis components (3D only)
+    static constexpr int constant_count = NC;
+    static constexpr int history_count = NH;
+    static constexpr std::uint32_t npos = 0xffffffffu;
 
-    /// Appends a bond between particle indices i and j.
-    void add(std::uint32_t i, std::uint32_t j, const bond_constants<S>& c, const std::array<S, 3>& axis) {
+    /// Appends a bond between particle indices i < j with its constants and initial history.
+    void add(std::uint32_t i, std::uint32_t j, const std::array<S, std::size_t(NC)>& constants,
+             const std::array<S, std::size_t(NH)>& history) {
         i_.push_back(i);
         j_.push_back(j);
-        kn_a_.push_back(c.kn_area);
-        kt_a_.push_back(c.kt_area);
-        kn_i_.push_back(c.kn_inertia);
-        kt_j_.push_back(c.kt_polar);
-        area_.push_back(c.area);
-        bend_mod_.push_back(c.bend_modulus);
-        polar_mod_.push_back(c.polar_modulus);
-        sigma_max_.push_back(c.sigma_max);
-        tau_max_.push_back(c.tau_max);
-        fn_.push_back(S(0));
-        for (auto& v : ft_) v.push_back(S(0));
-        for (auto& v : m_) v.push_back(S(0));
-        for (int k = 0; k < A; ++k) axis_[k].push_back(axis[k]);
+        for (std::size_t k = 0; k < std::size_t(NC); ++k) c_[k].push_back(constants[k]);
+        for (std::size_t k = 0; k < std::size_t(NH); ++k) h_[k].push_back(history[k]);
         alive_.push_back(1);
         slot_.push_back(npos);
         ++intact_;
     }
-
-    static constexpr std::uint32_t npos = 0xffffffffu;
 
     [[nodiscard]] std::size_t size() const noexcept { return i_.size(); }
     [[nodiscard]] std::size_t intact() const noexcept { return intact_; }
@@ -71,28 +42,22 @@ public:
     [[nodiscard]] std::span<const std::uint32_t> first() const noexcept { return i_; }
     [[nodiscard]] std::span<const std::uint32_t> second() const noexcept { return j_; }
     [[nodiscard]] std::span<const std::uint8_t> alive() const noexcept { return alive_; }
-    /// Normal force, N, tension positive.
-    [[nodiscard]] std::span<S> normal_force() noexcept { return fn_; }
-    [[nodiscard]] std::span<const S> normal_force() const noexcept { return fn_; }
-    /// Shear force: 2D the component along t = z x n acting on the second particle; 3D the vector.
-    [[nodiscard]] std::span<S> shear_force(int k) noexcept { return ft_[k]; }
-    [[nodiscard]] std::span<const S> shear_force(int k) const noexcept { return ft_[k]; }
-    /// Moment on the second particle: 2D bending about z; 3D bending + twisting vector.
-    [[nodiscard]] std::span<S> moment(int k) noexcept { return m_[k]; }
-    [[nodiscard]] std::span<const S> moment(int k) const noexcept { return m_[k]; }
-    /// Bond axis at the previous step (3D: to rotate the stored shear force and moment).
-    [[nodiscard]] std::span<S> axis(int k) noexcept { return axis_[k]; }
-    [[nodiscard]] std::span<const S> axis(int k) const noexcept { return axis_[k]; }
-
-    [[nodiscard]] std::span<const S> kn_area() const noexcept { return kn_a_; }
-    [[nodiscard]] std::span<const S> kt_area() const noexcept { return kt_a_; }
-    [[nodiscard]] std::span<const S> kn_inertia() const noexcept { return kn_i_; }
-    [[nodiscard]] std::span<const S> kt_polar() const noexcept { return kt_j_; }
-    [[nodiscard]] std::span<const S> area() const noexcept { return area_; }
-    [[nodiscard]] std::span<const S> bend_modulus() const noexcept { return bend_mod_; }
-    [[nodiscard]] std::span<const S> polar_modulus() const noexcept { return polar_mod_; }
-    [[nodiscard]] std::span<const S> sigma_max() const noexcept { return sigma_max_; }
-    [[nodiscard]] std::span<const S> tau_max() const noexcept { return tau_max_; }
+    /// Constant field k of every bond (the law's numbering).
+    [[nodiscard]] std::span<const S> constant(int k) const noexcept { return c_[std::size_t(k)]; }
+    /// History field k of every bond (the law's numbering).
+    [[nodiscard]] std::span<S> history(int k) noexcept { return h_[std::size_t(k)]; }
+    [[nodiscard]] std::span<const S> history(int k) const noexcept { return h_[std::size_t(k)]; }
+    /// Bond b's constants and history, gathered.
+    [[nodiscard]] std::array<S, std::size_t(NC)> constants_of(std::size_t b) const noexcept {
+        std::array<S, std::size_t(NC)> out{};
+        for (std::size_t k = 0; k < std::size_t(NC); ++k) out[k] = c_[k][b];
+        return out;
+    }
+    [[nodiscard]] std::array<S, std::size_t(NH)> history_of(std::size_t b) const noexcept {
+        std::array<S, std::size_t(NH)> out{};
+        for (std::size_t k = 0; k < std::size_t(NH); ++k) out[k] = h_[k][b];
+        return out;
+    }
     /// Neighbour-list slot of the bonded pair (to switch its contact off), or npos.
     [[nodiscard]] std::span<std::uint32_t> slot() noexcept { return slot_; }
     [[nodiscard]] std::span<const std::uint32_t> slot() const noexcept { return slot_; }
@@ -102,26 +67,21 @@ public:
         if (!alive_[b]) return;
         alive_[b] = 0;
         --intact_;
-        fn_[b] = S(0);
-        for (auto& v : ft_) v[b] = S(0);
-        for (auto& v : m_) v[b] = S(0);
+        for (auto& v : h_) v[b] = S(0);
     }
 
     /// After the particles were reordered (`new_index[old]`): renames the bonds' particles,
-    /// keeps first < second (swapping a bond's ends reverses its axis, shear force vector and
-    /// moment; in 2D the shear force is a component along the axis's normal and keeps its
-    /// sign), and sorts the bonds by (first, second) for locality. Bond indices change.
-    void renumber(std::span<const std::uint32_t> new_index) {
+    /// keeps first < second (swapping a bond's ends multiplies history field k by parity[k],
+    /// +1 or -1, as the law says), and sorts the bonds by (first, second) for locality. Bond
+    /// indices change.
+    void renumber(std::span<const std::uint32_t> new_index, const std::array<signed char, std::size_t(NH)>& parity) {
         const std::size_t n = size();
         for (std::size_t b = 0; b < n; ++b) {
             std::uint32_t a = new_index[i_[b]], c = new_index[j_[b]];
             if (a > c) {
                 std::swap(a, c);
-                for (auto& v : m_) v[b] = -v[b];
-                if constexpr (D == 3) {
-                    for (auto& v : ft_) v[b] = -v[b];
-                    for (auto& v : axis_) v[b] = -v[b];
-                }
+                for (std::size_t k = 0; k < std::size_t(NH); ++k)
+                    if (parity[k] < 0) h_[k][b] = -h_[k][b];
             }
             i_[b] = a;
             j_[b] = c;
@@ -137,11 +97,8 @@ public:
         };
         apply(i_);
         apply(j_);
-        for (auto* v : {&kn_a_, &kt_a_, &kn_i_, &kt_j_, &area_, &bend_mod_, &polar_mod_, &sigma_max_, &tau_max_, &fn_})
-            apply(*v);
-        for (auto& v : ft_) apply(v);
-        for (auto& v : m_) apply(v);
-        for (auto& v : axis_) apply(v);
+        for (auto& v : c_) apply(v);
+        for (auto& v : h_) apply(v);
         apply(alive_);
         apply(slot_);
     }
@@ -150,16 +107,13 @@ public:
     /// (`ar.fail`) when the fields disagree in length (the simulation checks the indices).
     template <class Archive>
     void serialize(Archive& ar) {
-        ar(i_)(j_)(kn_a_)(kt_a_)(kn_i_)(kt_j_)(area_)(bend_mod_)(polar_mod_)(sigma_max_)(tau_max_)(fn_)(ft_)(m_)(axis_);
+        ar(i_)(j_)(c_)(h_);
         ar(alive_)(slot_)(intact_);
         if constexpr (Archive::loading) {
             const std::size_t n = i_.size();
             bool same = j_.size() == n && alive_.size() == n && slot_.size() == n;
-            for (const auto* v : {&kn_a_, &kt_a_, &kn_i_, &kt_j_, &area_, &bend_mod_, &polar_mod_, &sigma_max_, &tau_max_, &fn_})
-                same = same && v->size() == n;
-            for (const auto& v : ft_) same = same && v.size() == n;
-            for (const auto& v : m_) same = same && v.size() == n;
-            for (const auto& v : axis_) same = same && v.size() == n;
+            for (const auto& v : c_) same = same && v.size() == n;
+            for (const auto& v : h_) same = same && v.size() == n;
             std::size_t alive = 0;
             for (std::size_t b = 0; same && b < n; ++b) {
                 same = i_[b] < j_[b];
@@ -168,13 +122,11 @@ public:
             if (!same || alive != intact_) ar.fail("corrupt: the bond fields disagree");
         }
     }
+
 private:
     std::vector<std::uint32_t> i_, j_;
-    std::vector<S> kn_a_, kt_a_, kn_i_, kt_j_, area_, bend_mod_, polar_mod_, sigma_max_, tau_max_;
-    std::vector<S> fn_;
-    std::array<std::vector<S>, T> ft_;
-    std::array<std::vector<S>, M> m_;
-    std::array<std::vector<S>, A> axis_;
+    std::array<std::vector<S>, std::size_t(NC)> c_;
+    std::array<std::vector<S>, std::size_t(NH)> h_;
     std::vector<std::uint8_t> alive_;
     std::vector<std::uint32_t> slot_;
     std::size_t intact_ = 0;

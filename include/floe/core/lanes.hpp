@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: MIT
+/// @file
+/// Lane types: a law's formulas are function templates over `V`, the scalar `S` of the
+/// dimension policy or the SIMD pack of S the loops use (detail/pack.hpp). Both spell the maths
+/// alike: + - * /, comparisons giving a mask (`lane_mask<V>`: bool for a scalar), and the free
+/// functions sqrt, abs, copysign, pow (std:: for a scalar, lane-wise for a pack: write
+/// `using std::sqrt;` before the call), `select(mask, a, b)` (a where the mask is set) and
+/// `any(mask)`. Every pack operation is the lane-wise IEEE operation, so a lane gives bit for
+/// bit what the scalar code gives.
+#pragma once
+
+#include <floe/detail/pack.hpp>
+
+#include <concepts>
+
+namespace floe {
+
+template <class V>
+struct lane_traits;
+
+template <std::floating_point S>
+struct lane_traits<S> {
+    using scalar = S;
+    using mask = bool;
+};
+
+template <class S>
+struct lane_traits<detail::pack2<S>> {
+    using scalar = S;
+    using mask = detail::pack2_mask<S>;
+};
+
+/// The scalar of a lane type.
+template <class V>
+using lane_scalar = typename lane_traits<V>::scalar;
+/// What a comparison of two V gives.
+template <class V>
+using lane_mask = typename lane_traits<V>::mask;
+
+/// a where m is set, else b (the scalar form of the packs' `select`).
+template <std::floating_point S>
+[[nodiscard]] constexpr S select(bool m, S a, S b) noexcept {
+    return m ? a : b;
+}
+
+/// Whether any lane of m is set (the scalar form).
+[[nodiscard]] constexpr bool any(bool m) noexcept { return m; }
+
+} // namespace floe
