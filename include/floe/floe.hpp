@@ -16,6 +16,7 @@
 #include <floe/bond/parallel_bond.hpp>
 #include <floe/contact/hertz.hpp>
 #include <floe/contact/hooke.hpp>
+#include <floe/contact/linear_rolling.hpp>
 #include <floe/contact/no_contact.hpp>
 #include <floe/integrate/symplectic_euler.hpp>
 #include <floe/integrate/velocity_verlet.hpp>
