@@ -29,6 +29,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 # library target unless it asks for more.
 option(FLOE_BUILD_TESTS "Build the floe test suite" ${PROJECT_IS_TOP_LEVEL})
 option(FLOE_BUILD_EXAMPLES "Build the floe examples" ${PROJECT_IS_TOP_LEVEL})
+option(FLOE_BUILD_TOOLS "Build the documentation generators in tools/ (studies, validation report, renderers)" ${PROJECT_IS_TOP_LEVEL})
 option(FLOE_BUILD_BENCH "Build the floe benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(FLOE_INSTALL "Generate the floe install and package rules" ${PROJECT_IS_TOP_LEVEL})
 option(FLOE_BUILD_DOCS "Add the docs target (Doxygen API reference), when Doxygen is found" ${PROJECT_IS_TOP_LEVEL})
@@ -40,29 +41,52 @@ option(FLOE_WARNINGS_AS_ERRORS "Treat warnings as errors in floe's own tests, ex
 include(GNUInstallDirs)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(fmt REQUIRED)
+# fmt is for floe::io alone: floe's own tests, examples, tools and benchmarks
+# need it, a parent project that links only floe::core does not.
+if(FLOE_BUILD_TESTS OR FLOE_BUILD_EXAMPLES OR FLOE_BUILD_TOOLS OR FLOE_BUILD_BENCH)
+  find_package(fmt REQUIRED)
+else()
+  find_package(fmt QUIET)
+endif()
 
 # --- The library -------------------------------------------------------------
-add_library(floe_floe INTERFACE)
-add_library(floe::floe ALIAS floe_floe)
-# Installed/exported as floe::floe, matching the alias used in-tree.
-set_target_properties(floe_floe PROPERTIES EXPORT_NAME floe)
-target_include_directories(floe_floe INTERFACE
+# Three INTERFACE targets, installed/exported under the same names as the
+# aliases used in-tree:
+#   floe::core  everything but io/, needs Eigen3 alone
+#   floe::io    adds io/ (CSV, JSON, VTK output), which needs fmt
+#   floe::floe  both, for code that does not care
+add_library(floe_core INTERFACE)
+add_library(floe::core ALIAS floe_core)
+set_target_properties(floe_core PROPERTIES EXPORT_NAME core)
+target_include_directories(floe_core INTERFACE
   "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>"
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
-target_compile_features(floe_floe INTERFACE cxx_std_20)
-target_link_libraries(floe_floe INTERFACE Eigen3::Eigen fmt::fmt)
+target_compile_features(floe_core INTERFACE cxx_std_20)
+target_link_libraries(floe_core INTERFACE Eigen3::Eigen)
 # Threads are opt-in for consumers: the headers use OpenMP only where the
 # including translation unit is compiled with it (_OPENMP).
 if(FLOE_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
-  target_link_libraries(floe_floe INTERFACE OpenMP::OpenMP_CXX)
+  target_link_libraries(floe_core INTERFACE OpenMP::OpenMP_CXX)
 endif()
+
+# Defined even when fmt was not found, so that a parent project which links
+# floe::io without fmt gets CMake's "fmt::fmt not found" rather than a missing
+# floe target; nothing links it otherwise.
+add_library(floe_io INTERFACE)
+add_library(floe::io ALIAS floe_io)
+set_target_properties(floe_io PROPERTIES EXPORT_NAME io)
+target_link_libraries(floe_io INTERFACE floe_core fmt::fmt)
+
+add_library(floe_floe INTERFACE)
+add_library(floe::floe ALIAS floe_floe)
+set_target_properties(floe_floe PROPERTIES EXPORT_NAME floe)
+target_link_libraries(floe_floe INTERFACE floe_core floe_io)
 
 # --- Warnings for floe's own translation units -----------------------------
 # Kept off floe::floe so consumers never inherit our warning flags; this target
 # is not installed or exported.
-if(FLOE_BUILD_TESTS OR FLOE_BUILD_EXAMPLES OR FLOE_BUILD_BENCH)
+if(FLOE_BUILD_TESTS OR FLOE_BUILD_EXAMPLES OR FLOE_BUILD_TOOLS OR FLOE_BUILD_BENCH)
   add_library(floe_warnings INTERFACE)
   if(MSVC)
     target_compile_options(floe_warnings INTERFACE /W4)
@@ -80,7 +104,7 @@ endif()
 # OpenMP for floe's own executables (examples, tests, benchmarks): on by
 # default, so the examples run on every core; FLOE_DEV_OPENMP=OFF builds them
 # single-threaded.
-if(FLOE_BUILD_TESTS OR FLOE_BUILD_EXAMPLES OR FLOE_BUILD_BENCH)
+if(FLOE_BUILD_TESTS OR FLOE_BUILD_EXAMPLES OR FLOE_BUILD_TOOLS OR FLOE_BUILD_BENCH)
   add_library(floe_dev_openmp INTERFACE)
   if(FLOE_DEV_OPENMP)
     find_package(OpenMP COMPONENTS CXX)
@@ -109,6 +133,10 @@ endif()
 
 if(FLOE_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt")
   add_subdirectory(examples)
+endif()
+
+if(FLOE_BUILD_TOOLS AND EXISTS "${PROJECT_SOURCE_DIR}/tools/CMakeLists.txt")
+  add_subdirectory(tools)
 endif()
 
 if(FLOE_BUILD_BENCH AND EXISTS "${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt")

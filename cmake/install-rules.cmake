@@ -14,12 +14,17 @@ install(DIRECTORY "${PROJECT_SOURCE_DIR}/include/"
   DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
   COMPONENT floe_Development)
 
-install(TARGETS floe_floe EXPORT floeTargets)
+# One export file per package component, so that floeConfig.cmake loads the
+# fmt-linked targets (floe::io, floe::floe) only when fmt is wanted.
+install(TARGETS floe_core EXPORT floeCoreTargets)
+install(TARGETS floe_io floe_floe EXPORT floeIoTargets)
 
-install(EXPORT floeTargets
-  NAMESPACE floe::
-  DESTINATION "${FLOE_INSTALL_CMAKEDIR}"
-  COMPONENT floe_Development)
+foreach(export_set IN ITEMS floeCoreTargets floeIoTargets)
+  install(EXPORT ${export_set}
+    NAMESPACE floe::
+    DESTINATION "${FLOE_INSTALL_CMAKEDIR}"
+    COMPONENT floe_Development)
+endforeach()
 
 # 0.x releases are not promised to be compatible with each other beyond what
 # SameMajorVersion says; revisit at 1.0.

@@ -164,14 +164,6 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
               "${CMAKE_CURRENT_BINARY_DIR}/restart_${example}" ${signal} --d 0.01 --speed ${speed})
     set_tests_properties(example.${example}.restart_after_sig${signal} PROPERTIES LABELS examples TIMEOUT 300)
   endforeach()
-  # the committed trade-off study is rewritten from its runs.csv with every digit kept
-  if(TARGET floe_example_trade_study)
-    add_test(NAME example.trade_study.reuse
-      COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_trade_study>"
-              "-DDOCS=${PROJECT_SOURCE_DIR}/docs" "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/trade_study_reuse"
-              -P "${PROJECT_SOURCE_DIR}/tests/examples/trade_study_reuse.cmake")
-    set_tests_properties(example.trade_study.reuse PROPERTIES LABELS examples)
-  endif()
   foreach(case "restitution|0|--e,0.5" "bad_restitution|2|--e,1.5" "unknown_option|2|--x,1")
     string(REPLACE "|" ";" parts "${case}")
     list(GET parts 0 what)
@@ -182,23 +174,4 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
               -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
     set_tests_properties(example.collision.${what} PROPERTIES LABELS examples)
   endforeach()
-endif()
-
-# Crack-pattern PNG snapshots and the load curve, drawn by gnuplot (common/snapshots.hpp): a
-# fast bending run renders them and checks the files. Without gnuplot the program is still built.
-if(FLOE_BUILD_TESTS)
-  add_executable(floe_snapshots_render "${PROJECT_SOURCE_DIR}/tests/examples/snapshots_render.cpp")
-  target_include_directories(floe_snapshots_render PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  target_link_libraries(floe_snapshots_render PRIVATE floe::floe floe_warnings)
-  set_target_properties(floe_snapshots_render PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/examples")
-  find_program(FLOE_GNUPLOT_EXECUTABLE gnuplot)
-  if(FLOE_GNUPLOT_EXECUTABLE)
-    add_test(NAME example.snapshots.render
-      COMMAND floe_snapshots_render "${CMAKE_CURRENT_BINARY_DIR}/snapshots")
-    set_tests_properties(example.snapshots.render PROPERTIES
-      LABELS examples
-      ENVIRONMENT "FLOE_GNUPLOT=${FLOE_GNUPLOT_EXECUTABLE}")
-  else()
-    message(STATUS "floe: gnuplot not found; skipping the test example.snapshots.render")
-  endif()
 endif()

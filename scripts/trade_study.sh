@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Regenerates docs/trade-offs.md: builds the trade_study example and the test suite (Release),
-# runs the stability-at-the-extremes tests (ctest label `stability`) for their measured values,
-# then the trade study, which appends them as the page's last section.
+# Regenerates docs/trade-offs.md: builds the trade_study tool (tools/trade_study/) and the test
+# suite (Release), runs the stability-at-the-extremes tests (ctest label `stability`) for their
+# measured values, then the trade study, which appends them as the page's last section.
 #
 #   scripts/trade_study.sh [--quick] [--build-dir DIR] [other trade_study options]
 #
@@ -26,7 +26,7 @@ while (($#)); do
 done
 
 cmake --preset release -B "${build}" >/dev/null
-cmake --build "${build}" --target floe_tests floe_example_trade_study
+cmake --build "${build}" --target floe_tests floe_tool_trade_study
 
 # the stability tests, with their MESSAGE lines: one table row per measured value
 section="$(mktemp)"
@@ -50,4 +50,4 @@ log="$("${build}/tests/floe_tests" -ts=stability -s 2>&1)" || {
         /: MESSAGE: / { sub(/^.*: MESSAGE: /, ""); gsub(/\|/, "\\|", $0); print "| " test " | " $0 " |" }'
 } >"${section}"
 
-"${build}/examples/trade_study" --append "${section}" "${args[@]+"${args[@]}"}"
+"${build}/tools/trade_study" --append "${section}" "${args[@]+"${args[@]}"}"

@@ -23,6 +23,12 @@ if(floe_test_sources)
   target_link_libraries(floe_doctest_main PRIVATE doctest::doctest floe_warnings)
 
   add_executable(floe_tests ${floe_test_sources})
+  # The layout of the simulation as a translation unit without OpenMP sees it, which
+  # sim/layout.test.cpp compares with its own.
+  target_sources(floe_tests PRIVATE sim/no_openmp.cpp)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    set_source_files_properties(sim/no_openmp.cpp PROPERTIES COMPILE_OPTIONS "-fno-openmp")
+  endif()
   target_link_libraries(floe_tests PRIVATE
     floe_doctest_main floe::floe doctest::doctest floe_warnings floe_dev_openmp
     nlohmann_json::nlohmann_json)
@@ -34,7 +40,14 @@ if(floe_test_sources)
   # TEST_SUITE("validation") tests are selected with `ctest -L validation`.
   # Because the name is reused as a doctest filter, TEST_CASE names must not
   # contain ',', '*', '?' or ';', and should be unique across suites.
-  doctest_discover_tests(floe_tests ADD_LABELS 1)
+  doctest_discover_tests(floe_tests ADD_LABELS 1
+    # A case that cannot run in this build (FLOE_TEST_SKIP_UNLESS in
+    # support/test_support.hpp: no OpenMP) prints "floe_test: skipped:" and is
+    # reported skipped, not passed. Passive OpenMP waits: threads that spin at
+    # the step's barriers stall each other for whole time slices when ctest -j
+    # or other work shares the cores (seconds instead of a tenth of one).
+    PROPERTIES SKIP_REGULAR_EXPRESSION "floe_test: skipped:"
+               ENVIRONMENT "OMP_WAIT_POLICY=passive")
 else()
   message(STATUS "floe: no test sources under tests/; floe_tests not built")
 endif()
@@ -54,6 +67,26 @@ set(floe_consumer_args
   "-DCMAKE_BUILD_TYPE=$<CONFIG>"
   "-DEigen3_DIR=${Eigen3_DIR}"
   "-Dfmt_DIR=${fmt_DIR}")
+set(floe_package_tests "")
+
+# floe_consumer_test(<name> <consumer dir> [FIXTURE <fixture>] [<-Dvar=value>...])
+# adds package.<name>: run_consumer.cmake on package/<consumer dir>. The
+# -D arguments come last, so they override floe_consumer_args ("-Dfmt_DIR="
+# forwards no fmt_DIR).
+function(floe_consumer_test name dir)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "FIXTURE" "")
+  add_test(NAME package.${name}
+    COMMAND "${CMAKE_COMMAND}"
+            "-DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package/${dir}"
+            "-DBINARY_DIR=${floe_consumer_work}/${name}"
+            ${floe_consumer_args}
+            ${arg_UNPARSED_ARGUMENTS}
+            -P "${floe_consumer_script}")
+  if(arg_FIXTURE)
+    set_tests_properties(package.${name} PROPERTIES FIXTURES_REQUIRED ${arg_FIXTURE})
+  endif()
+  set(floe_package_tests ${floe_package_tests} package.${name} PARENT_SCOPE)
+endfunction()
 
 if(FLOE_INSTALL)
   # A fresh prefix each run, so files no longer installed cannot linger.
@@ -68,41 +101,56 @@ if(FLOE_INSTALL)
   set_tests_properties(package.install PROPERTIES
     FIXTURES_REQUIRED floe_package_clean
     FIXTURES_SETUP floe_package_prefix)
+  list(APPEND floe_package_tests package.clean package.install)
 
-  add_test(NAME package.find_package
-    COMMAND "${CMAKE_COMMAND}"
-            "-DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package/find_package"
-            "-DBINARY_DIR=${floe_consumer_work}/find_package"
-            "-DCMAKE_PREFIX_PATH=${floe_package_prefix}"
-            ${floe_consumer_args}
-            -P "${floe_consumer_script}")
-  set_tests_properties(package.find_package PROPERTIES
-    FIXTURES_REQUIRED floe_package_prefix)
-
-  set_tests_properties(package.clean package.install package.find_package
-    PROPERTIES LABELS package)
+  # find_package(floe) and floe::floe, as before floe had components.
+  floe_consumer_test(find_package find_package FIXTURE floe_package_prefix
+    "-DCMAKE_PREFIX_PATH=${floe_package_prefix}")
+  # find_package(floe COMPONENTS core) with fmt out of reach.
+  floe_consumer_test(find_package_core core FIXTURE floe_package_prefix
+    "-DCMAKE_PREFIX_PATH=${floe_package_prefix}" "-Dfmt_DIR=")
+  # find_package(floe COMPONENTS io) writing a break log and a JSON summary.
+  floe_consumer_test(find_package_io io FIXTURE floe_package_prefix
+    "-DCMAKE_PREFIX_PATH=${floe_package_prefix}")
 endif()
 
-add_test(NAME package.add_subdirectory
-  COMMAND "${CMAKE_COMMAND}"
-          "-DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package/add_subdirectory"
-          "-DBINARY_DIR=${floe_consumer_work}/add_subdirectory"
-          "-DFLOE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-          ${floe_consumer_args}
-          -P "${floe_consumer_script}")
-set_tests_properties(package.add_subdirectory PROPERTIES LABELS package)
+floe_consumer_test(add_subdirectory add_subdirectory
+  "-DFLOE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+floe_consumer_test(add_subdirectory_core core
+  "-DFLOE_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "-Dfmt_DIR=")
+floe_consumer_test(add_subdirectory_io io
+  "-DFLOE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
 # FetchContent on the local source tree; the consumer also checks that the
 # headers report the version this project() declares.
-add_test(NAME package.fetch_content
-  COMMAND "${CMAKE_COMMAND}"
-          "-DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package/fetch_content"
-          "-DBINARY_DIR=${floe_consumer_work}/fetch_content"
-          "-DFLOE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-          "-DFLOE_EXPECTED_VERSION=${PROJECT_VERSION}"
-          ${floe_consumer_args}
-          -P "${floe_consumer_script}")
-set_tests_properties(package.fetch_content PROPERTIES LABELS package)
+floe_consumer_test(fetch_content fetch_content
+  "-DFLOE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "-DFLOE_EXPECTED_VERSION=${PROJECT_VERSION}")
+
+# A second copy of floe configured with FLOE_OPENMP=ON and installed into a
+# prefix of its own, whatever this build's FLOE_OPENMP and FLOE_INSTALL: its
+# floeConfig.cmake must find OpenMP for a consumer that runs on 2 threads.
+find_package(OpenMP COMPONENTS CXX QUIET)
+if(OpenMP_CXX_FOUND)
+  set(floe_openmp_prefix "${PROJECT_BINARY_DIR}/package-prefix-openmp")
+  add_test(NAME package.install_openmp
+    COMMAND "${CMAKE_COMMAND}"
+            "-DFLOE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+            "-DBINARY_DIR=${floe_consumer_work}/floe-openmp"
+            "-DPREFIX=${floe_openmp_prefix}"
+            -DFLOE_OPENMP=ON
+            ${floe_consumer_args}
+            -P "${CMAKE_CURRENT_SOURCE_DIR}/package/install_floe.cmake")
+  set_tests_properties(package.install_openmp PROPERTIES
+    FIXTURES_SETUP floe_package_openmp_prefix)
+  list(APPEND floe_package_tests package.install_openmp)
+  floe_consumer_test(find_package_openmp openmp FIXTURE floe_package_openmp_prefix
+    "-DCMAKE_PREFIX_PATH=${floe_openmp_prefix}")
+else()
+  message(STATUS "floe: OpenMP not found; package.find_package_openmp skipped")
+endif()
+
+set_tests_properties(${floe_package_tests} PROPERTIES LABELS package)
 
 # --- VTK output read back by VTK's own reader ---------------------------------
 # floe_vtk_write (io/vtk_write.cpp) writes a small series and the values it

@@ -2,7 +2,10 @@
 // The step loop allocates nothing once the scene is built and the neighbour list is warm: a
 // counting global operator new watches 1000 steps of the loaded bending beam and of a granular
 // box (which rebuilds its neighbour list as it flows). The lists are double-buffered and grow
-// with headroom, so the counting starts after a warm-up with forced rebuilds.
+// with headroom, so the counting starts after a warm-up with forced rebuilds. The 2-thread
+// cases need OpenMP and are reported skipped without it.
+#include "../support/test_support.hpp"
+
 #include <floe/floe.hpp>
 
 #include <doctest/doctest.h>
@@ -100,13 +103,13 @@ void flowing_box_allocations(unsigned threads) {
 TEST_CASE("allocation: no heap allocation in 1000 steps of the loaded bending beam") { loaded_beam_allocations(1); }
 
 TEST_CASE("allocation: no heap allocation in 1000 steps of the loaded bending beam on 2 threads") {
-    if (floe::simulation<floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::parallel_bond>>::openmp_enabled)
-        loaded_beam_allocations(2);
+    FLOE_TEST_SKIP_UNLESS(floe_test::has_openmp, "needs OpenMP (without it every run is on one thread)");
+    loaded_beam_allocations(2);
 }
 
 TEST_CASE("allocation: no heap allocation in 1000 steps of a flowing granular box") { flowing_box_allocations(1); }
 
 TEST_CASE("allocation: no heap allocation in 1000 steps of a flowing granular box on 2 threads") {
-    if (floe::simulation<floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::no_bond>>::openmp_enabled)
-        flowing_box_allocations(2);
+    FLOE_TEST_SKIP_UNLESS(floe_test::has_openmp, "needs OpenMP (without it every run is on one thread)");
+    flowing_box_allocations(2);
 }

@@ -218,8 +218,8 @@ TEST_CASE("energy: a granular box falling under gravity balances potential, fric
 }
 
 TEST_CASE("energy: the ledger agrees on one and two threads") {
+    FLOE_TEST_SKIP_UNLESS(floe_test::has_openmp, "needs OpenMP (without it every run is on one thread)");
     beam<floe::track_energy> one(0.2), two(0.2);
-    if (!decltype(one.sim)::openmp_enabled) return;
     two.sim.set_threads(2);
     while (one.sim.breaks().size() < 5 && one.sim.time() < 0.2) {
         one.sim.step(500);

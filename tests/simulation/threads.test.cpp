@@ -3,7 +3,9 @@
 // bits as on one thread (positions, velocities, spins, forces, bond histories, the break log),
 // for the bending beam loaded to fracture (2D and 3D) and a granular box under gravity that
 // flows and rebuilds its neighbour list. Without OpenMP, asking for more than one thread is
-// an error.
+// an error, and the cases that compare thread counts are reported skipped.
+#include "../support/test_support.hpp"
+
 #include <floe/floe.hpp>
 
 #include <doctest/doctest.h>
@@ -73,12 +75,22 @@ struct beam {
 
 } // namespace
 
-TEST_CASE("threads: 1, 2 and 3 threads give the same bits on the 2D beam to fracture") {
-    if constexpr (!decltype(beam<floe::disk2d<double>>::sim)::openmp_enabled) {
-        beam<floe::disk2d<double>> one(floe::disk2d<double>{0.07}, 0.02, 1);
-        CHECK_THROWS_AS(one.sim.set_threads(2), floe::invalid_argument);
-        return;
+TEST_CASE("threads: more than one thread is granted with OpenMP and refused without it") {
+    beam<floe::disk2d<double>> one(floe::disk2d<double>{0.07}, 0.02, 1);
+    CHECK(one.sim.threads() == 1);
+    if constexpr (decltype(one.sim)::openmp_enabled) {
+        one.sim.set_threads(2);
+        CHECK(one.sim.threads() == 2);
+    } else {
+        CHECK_THROWS_WITH_AS(one.sim.set_threads(2), doctest::Contains("OpenMP"), floe::invalid_argument);
+        CHECK(one.sim.threads() == 1);
     }
+    one.sim.set_threads(1); // one thread needs nothing
+    CHECK(one.sim.threads() == 1);
+}
+
+TEST_CASE("threads: 1, 2 and 3 threads give the same bits on the 2D beam to fracture") {
+    FLOE_TEST_SKIP_UNLESS(floe_test::has_openmp, "needs OpenMP (without it every run is on one thread)");
     beam<floe::disk2d<double>> one(floe::disk2d<double>{0.07}, 0.02, 1), two(floe::disk2d<double>{0.07}, 0.02, 2),
         three(floe::disk2d<double>{0.07}, 0.02, 3);
     REQUIRE(two.sim.threads() == 2);
@@ -94,7 +106,7 @@ TEST_CASE("threads: 1, 2 and 3 threads give the same bits on the 2D beam to frac
 }
 
 TEST_CASE("threads: 2 threads give the same bits on the 3D beam") {
-    if constexpr (!decltype(beam<floe::sphere3d<double>>::sim)::openmp_enabled) return;
+    FLOE_TEST_SKIP_UNLESS(floe_test::has_openmp, "needs OpenMP (without it every run is on one thread)");
     beam<floe::sphere3d<double>> one(floe::sphere3d<double>{}, 0.02, 1), two(floe::sphere3d<double>{}, 0.02, 2);
     one.sim.step(3000);
     two.sim.step(3000);
@@ -105,7 +117,7 @@ TEST_CASE("threads: 2 threads give the same bits on the 3D beam") {
 TEST_CASE("threads: 2 threads give the same bits on a flowing granular box under gravity") {
     using model = floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::no_bond>;
     using sim_type = floe::simulation<model>;
-    if constexpr (!sim_type::openmp_enabled) return;
+    FLOE_TEST_SKIP_UNLESS(floe_test::has_openmp, "needs OpenMP (without it every run is on one thread)");
     const auto make = [](unsigned threads) {
         sim_type sim{floe::disk2d<double>{0.01}};
         sim.add_material({});

@@ -1,17 +1,19 @@
 // SPDX-License-Identifier: MIT
-// Renders crack-pattern snapshots and the load curve into DIR (argv[1]) and checks the files.
-//
-// A three-point bending run of the paper's 2D beam (700 x 70 mm) at d = 20 mm with the pin at
-// 0.05 m/s, 25 times the paper's speed, so that it breaks within a second of wall time; the
-// snapshots are taken at the `snap::moments` of the run (first_break, peak, post_peak, failed).
-// The stress drawn is the bonds' part of the particle stress (a virial sum, contacts left out),
-// which is enough to show the beam's tension and compression sides. Then single frames at
-// t = 0: the 2D compression block (a tall picture) and the 3D beam (a mid-plane slice), and the
-// error paths: an unwritable directory, gnuplot missing, gnuplot failing.
-//
-// Checks: every PNG starts with the PNG signature and its IHDR is at least 600 x 600 px; every
-// TAG.dat has one row per drawn particle, every TAG_breaks.dat one row per broken bond at that
-// moment; load_curve.dat has one row per sample and one per mark. Exit 0 when all hold.
+/// @file
+/// Renders crack-pattern snapshots and the load curve into DIR (argv[1]) and checks the files
+/// (examples/common/snapshots.hpp; ctest runs it as tools.snapshots.render where gnuplot is found).
+///
+/// A three-point bending run of the paper's 2D beam (700 x 70 mm) at d = 20 mm with the pin at
+/// 0.05 m/s, 25 times the paper's speed, so that it breaks within a second of wall time; the
+/// snapshots are taken at the `snap::moments` of the run (first_break, peak, post_peak, failed).
+/// The stress drawn is the bonds' part of the particle stress (a virial sum, contacts left out),
+/// which is enough to show the beam's tension and compression sides. Then single frames at
+/// t = 0: the 2D compression block (a tall picture) and the 3D beam (a mid-plane slice), and the
+/// error paths: an unwritable directory, gnuplot missing, gnuplot failing.
+///
+/// Checks: every PNG starts with the PNG signature and its IHDR is at least 600 x 600 px; every
+/// TAG.dat has one row per drawn particle, every TAG_breaks.dat one row per broken bond at that
+/// moment; load_curve.dat has one row per sample and one per mark. Exit 0 when all hold.
 #include "common/snapshots.hpp"
 
 #include <floe/floe.hpp>
@@ -76,24 +78,23 @@ std::vector<snap::stress_tensor> bond_stress(const Sim& sim) {
     return s;
 }
 
+/// 2D disks as thick as the paper's specimen of `kind` (its thickness does not depend on d).
+floe::disk2d<double> paper_disks(floe::scene::test_kind kind) {
+    return floe::disk2d<double>{floe::scene::paper_specimen(kind, 0.01).thickness};
+}
+
 /// The paper's specimen at diameter d, tools touching, bonded, time step set.
 template <class Sim>
 floe::scene::specimen build(Sim& sim, floe::scene::test_kind kind, double d, double speed) {
     using S = typename Sim::scalar;
-    const bool bend = kind == floe::scene::test_kind::bending;
-    floe::scene::specimen_spec spec;
-    spec.kind = kind;
-    spec.d = d;
-    spec.length = bend ? 0.7 : 0.25;
-    spec.height = bend ? 0.07 : 0.1;
-    spec.thickness = bend ? 0.07 : 0.1;
+    auto spec = floe::scene::paper_specimen(kind, d);
     spec.speed = speed;
     spec.material = sim.add_material({S(920), S(1e9), S(0.3)});
     spec.tool_material = spec.material;
     auto sp = floe::scene::build_specimen(sim, spec);
     floe::scene::bond_specimen(sim, sp);
     sim.set_contact_between_bonded(true);
-    sim.set_time_step(std::min(2e-6, 0.5 * sim.critical_time_step()));
+    sim.set_time_step(floe::scene::paper_time_step(sim));
     return sp;
 }
 
@@ -201,7 +202,8 @@ int main(int argc, char** argv) {
         check_moments();
 
         // --- the bending run, snapshots at its moments -----------------------------------------
-        floe::simulation<model<floe::disk2d<double>>> sim{floe::disk2d<double>{0.07}, contact_law(), bond_law()};
+        floe::simulation<model<floe::disk2d<double>>> sim{paper_disks(floe::scene::test_kind::bending), contact_law(),
+                                                          bond_law()};
         const auto sp = build(sim, floe::scene::test_kind::bending, 0.02, 0.05);
         const std::size_t all_drawn = sp.specimen_particles + sp.loaded.size() + sp.fixed.size();
         snap::moments m;
@@ -244,7 +246,8 @@ int main(int argc, char** argv) {
 
         // --- the compression block at the start: a tall picture ----------------------------------
         {
-            floe::simulation<model<floe::disk2d<double>>> block{floe::disk2d<double>{0.1}, contact_law(), bond_law()};
+            floe::simulation<model<floe::disk2d<double>>> block{paper_disks(floe::scene::test_kind::compression),
+                                                                contact_law(), bond_law()};
             const auto bp = build(block, floe::scene::test_kind::compression, 0.01, 0.002);
             const std::vector<snap::stress_tensor> zero(block.particles().size(), snap::stress_tensor{});
             snap::write_snapshot(block, std::span<const snap::stress_tensor>(zero), bp, dir, "block_start",
