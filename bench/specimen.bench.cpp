@@ -4,10 +4,10 @@
 /// alone on a loaded beam.
 ///
 /// `bending_step` / `compression_step`: one `simulation::step` of the three-point bending beam
-/// (`scene::build_specimen` + `bond_specimen`, as examples/common/specimen_run.hpp builds it:
+/// (`scene::paper_specimen`, `build_specimen` + `bond_specimen`, as the examples build it:
 /// rho 920, E = E_b = 1 GPa, nu 0.3, Hertz with e = 0.3 and mu = 0.015, parallel bonds with
-/// lambda_n/s = 2, lambda_r = 1, sigma_b = 1 MPa, tau_b = 0, dt = min(2e-6, 0.5 of the critical
-/// step)) or of the compression block. The tool moves at 0.02 m/s. 2D: disks 0.07 m (bending)
+/// lambda_n/s = 2, lambda_r = 1, sigma_b = 1 MPa, tau_b = 0, `scene::paper_time_step`: min(2e-6,
+/// 0.5 of the critical step)) or of the compression block. The tool moves at 0.02 m/s. 2D: disks 0.07 m (bending)
 /// or 0.1 m (compression) thick; 3D: HCP spheres filling that thickness. Arguments: the
 /// particle diameter in micrometres (`d_um`) and the thread count handed to
 /// `simulation::set_threads` (`nthreads`; skipped above `available_threads()`). The scene is
@@ -84,7 +84,7 @@ inline constexpr double tool_speed = 0.02;
 template <class Dim>
 [[nodiscard]] Dim specimen_dimension(kind k) {
     using S = typename Dim::scalar;
-    if constexpr (Dim::dim == 2) return Dim(S(k == kind::bending ? 0.07 : 0.1));
+    if constexpr (Dim::dim == 2) return Dim(S(floe::scene::paper_specimen(k, 0.01).thickness));
     else return Dim{};
 }
 
@@ -110,13 +110,7 @@ template <class Bond>
 template <class Sim>
 std::size_t build_test(Sim& sim, kind k, double d) {
     using S = typename Sim::scalar;
-    floe::scene::specimen_spec spec;
-    spec.kind = k;
-    spec.d = d;
-    const bool bend = k == kind::bending;
-    spec.length = bend ? 0.7 : 0.25;
-    spec.height = bend ? 0.07 : 0.1;
-    spec.thickness = bend ? 0.07 : 0.1;
+    auto spec = floe::scene::paper_specimen(k, d);
     spec.speed = tool_speed;
     spec.material = sim.add_material({S(920), S(1e9), S(0.3)});
     spec.tool_material = spec.material;
@@ -124,7 +118,7 @@ std::size_t build_test(Sim& sim, kind k, double d) {
     const std::size_t bonds = floe::scene::bond_specimen(sim, sp);
     // forced: float cannot resolve the pin's slow step (simulation::check_resolution); the
     // benchmark times the kernels, not the physics
-    sim.set_time_step(std::min(2e-6, 0.5 * sim.critical_time_step()), floe::time_step_check::force);
+    sim.set_time_step(floe::scene::paper_time_step(sim), floe::time_step_check::force);
     return bonds;
 }
 

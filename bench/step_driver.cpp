@@ -7,7 +7,9 @@
 /// the same machine in the same run.
 ///
 /// Scene: the beam of bench/specimen.bench.cpp's `bending_step` (double, Hertz, parallel bonds,
-/// velocity Verlet, dt = min(2e-6, 0.5 of the critical step), tool at 0.02 m/s). After `--warm`
+/// velocity Verlet, the paper's time step rule min(2e-6, 0.5 of the critical step), tool at
+/// 0.02 m/s), from `floe::scene::paper_specimen` and `paper_time_step` where the headers have
+/// them; older headers get the same numbers written out (`paper_beam`, `paper_step`). After `--warm`
 /// untimed steps it times `--batches` batches of `--steps` steps each and prints one line of
 /// `key=value` pairs: the median and the fastest batch per step, and from the median the bond-
 /// and particle-steps per second. Single thread (compiled without OpenMP).
@@ -36,6 +38,36 @@ struct options {
     long guard = -1;      ///< steps between guard checks; -1: the library's default
 };
 
+/// The paper's beam at diameter d: floe::scene::paper_specimen, found by argument-dependent
+/// lookup through test_kind, or on headers older than it the same beam by the fields they had
+/// (`Spec` keeps those field names out of the new headers' way).
+template <class Spec, class Kind>
+Spec paper_beam(Kind bending, double d) {
+    if constexpr (requires { paper_specimen(bending, d); }) {
+        return paper_specimen(bending, d);
+    } else {
+        Spec spec;
+        spec.d = d;
+        spec.length = 0.7;
+        spec.height = 0.07;
+        spec.thickness = 0.07;
+        spec.span = 0.5;
+        spec.tool_radius = 0.01;
+        return spec;
+    }
+}
+
+/// The paper's time step rule at half the stable step: floe::scene::paper_time_step, or on
+/// headers older than it the same rule written out.
+template <class Sim>
+double paper_step(Sim& sim) {
+    // new headers: the name is found here; older ones: the call is left to argument-dependent
+    // lookup through Sim, which finds nothing, and the requires-expression is false
+    using namespace floe::scene;
+    if constexpr (requires { paper_time_step(sim, 0.5); }) return paper_time_step(sim, 0.5);
+    else return std::min(2e-6, 0.5 * sim.critical_time_step());
+}
+
 template <class Dim>
 int run(Dim dim, const options& o) {
     using model = floe::model<Dim, floe::contact::hertz, floe::bond::parallel_bond, floe::integrate::velocity_verlet>;
@@ -46,19 +78,13 @@ int run(Dim dim, const options& o) {
                                     .tensile_strength = 1e6,
                                     .shear_strength = 0.0}};
     floe::simulation<model> sim{dim, contact, bond};
-    floe::scene::specimen_spec spec;
-    spec.d = o.d;
-    spec.length = 0.7;
-    spec.height = 0.07;
-    spec.thickness = 0.07;
-    spec.span = 0.5;
-    spec.tool_radius = 0.01;
+    auto spec = paper_beam<floe::scene::specimen_spec>(floe::scene::test_kind::bending, o.d);
     spec.speed = 0.02;
     spec.material = sim.add_material({920.0, 1e9, 0.3});
     spec.tool_material = spec.material;
     const auto sp = floe::scene::build_specimen(sim, spec);
     const std::size_t bonds = floe::scene::bond_specimen(sim, sp);
-    sim.set_time_step(std::min(2e-6, 0.5 * sim.critical_time_step()));
+    sim.set_time_step(paper_step(sim));
     if constexpr (requires { sim.set_threads(1u); }) sim.set_threads(o.threads);
     if constexpr (requires { sim.set_guard(std::size_t(1)); })
         if (o.guard >= 0) sim.set_guard(static_cast<std::size_t>(o.guard));
@@ -104,7 +130,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "usage: step_driver [--dim 2|3] [--d metres] [--warm N] [--batches N] [--steps N] [--threads N] [--guard N]\n");
         return 2;
     }
-    if (o.dim == 2) return run(floe::disk2d<double>{0.07}, o);
+    const double thickness = paper_beam<floe::scene::specimen_spec>(floe::scene::test_kind::bending, o.d).thickness;
+    if (o.dim == 2) return run(floe::disk2d<double>{thickness}, o);
     if (o.dim == 3) return run(floe::sphere3d<double>{}, o);
     std::fprintf(stderr, "--dim must be 2 or 3\n");
     return 2;

@@ -3,9 +3,10 @@
 // bench/peers/yade_bending.py runs in Yade and bench/peers/lammps_box.in in LAMMPS, timed the
 // same way, printed as one machine-readable line.
 //
-//   --scene bending  the paper's three-point-bending beam as examples/common/specimen_run.hpp
-//                    builds it (2D disks 0.07 m thick, Hertz contacts, parallel bonds,
-//                    velocity Verlet, dt = min(2e-6 s, 0.5 dt_crit)), pin driven at --speed.
+//   --scene bending  the paper's three-point-bending beam as the examples build it
+//                    (floe::scene::paper_specimen: 2D disks 0.07 m thick; Hertz contacts,
+//                    parallel bonds, velocity Verlet, floe::scene::paper_time_step:
+//                    dt = min(2e-6 s, 0.5 dt_crit)), pin driven at --speed.
 //                    Prints bonds, particles, steps, seconds, bond_steps_per_s and, at the end,
 //                    the pin force (the load P the specimen test reads) and the sum of the
 //                    vertical forces on the supports.
@@ -117,22 +118,15 @@ double timed(Fn&& fn) {
 int bending(const options& o) {
     using dim = floe::disk2d<double>;
     using model = floe::model<dim, floe::contact::hertz, floe::bond::parallel_bond, floe::integrate::velocity_verlet>;
-    const double thickness = 0.07;
+    auto spec = floe::scene::paper_specimen(floe::scene::test_kind::bending, o.d);
+    spec.speed = o.speed;
+    const double thickness = spec.thickness;
     floe::simulation<model> sim{dim{thickness}, floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
                                 floe::bond::parallel_bond{{.youngs_modulus = 1e9,
                                                            .stiffness_ratio = 2.0,
                                                            .radius_factor = 1.0,
                                                            .tensile_strength = 1e6,
                                                            .shear_strength = 0.0}}};
-    floe::scene::specimen_spec spec;
-    spec.kind = floe::scene::test_kind::bending;
-    spec.d = o.d;
-    spec.length = 0.7;
-    spec.height = 0.07;
-    spec.thickness = thickness;
-    spec.span = 0.5;
-    spec.tool_radius = 0.01;
-    spec.speed = o.speed;
     spec.material = sim.add_material({920.0, 1e9, 0.3});
     spec.tool_material = sim.add_material({920.0, 1e9, 0.3});
     const auto sp = floe::scene::build_specimen(sim, spec);
@@ -140,7 +134,7 @@ int bending(const options& o) {
     sim.set_contact_between_bonded(true);
     sim.set_threads(o.threads);
     const double critical = sim.critical_time_step();
-    const double dt = std::min(2e-6, 0.5 * critical);
+    const double dt = floe::scene::paper_time_step(critical);
     sim.set_time_step(dt);
 
     const auto& p = sim.particles();

@@ -40,7 +40,7 @@ inline ratios measure_ratios(run::params base) {
     base.e_b = 1e9;
     base.sigma_b = 1e6;
     base.kind = floe::scene::test_kind::bending;
-    base.length = base.height = base.thickness = 0.0;
+    base.width = base.height = base.thickness = 0.0; // the paper's specimen of each kind
     const auto b = run::run_specimen(base);
     cli::require_measured(b);
     r.e_bend = b.outcome.result.modulus / base.e_b;
@@ -71,7 +71,7 @@ inline std::vector<row> calibrated_runs(run::params base, const ratios& r, const
     for (const auto& j : jobs) {
         run::params p = base;
         p.kind = j.kind;
-        p.length = p.height = p.thickness = 0.0;
+        p.width = p.height = p.thickness = 0.0;
         p.e_b = t.youngs / j.e_ratio;
         p.sigma_b = j.target / j.f_ratio;
         const auto rep = run::run_specimen(p);

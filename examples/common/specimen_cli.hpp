@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 // The command line shared by the three_point_bending and uniaxial_compression examples
-// (DESIGN section 8): `--key value` options with the paper's Table 1 defaults, SI units.
-// Bad input ends with a one-line error and exit code 2; a run that blows up, with exit code 3.
+// (DESIGN section 8): `--key value` options with the paper's Table 1 defaults, SI units, and
+// `specimen_main`, which parses them, runs the example's test and prints its report. Bad input
+// ends with a one-line error and exit code 2; a run that blows up, with exit code 3; a specimen
+// that did not fail within the limit, 4; a run stopped by SIGINT or SIGTERM, 130.
 #pragma once
 
 #include "config_file.hpp"
@@ -51,8 +53,10 @@ class options {
 public:
     explicit options(floe::scene::test_kind kind) : kind_(kind) {
         const bool bend = kind == floe::scene::test_kind::bending;
+        const auto paper = floe::scene::paper_specimen(kind, 0.01); // the defaults: the paper's at d = 10 mm
+        const auto value = [](double v) { return fmt::format("{:g}", v); };
         o_ = {
-            {"d", {"0.01", "particle diameter, m"}},
+            {"d", {value(paper.d), "particle diameter, m"}},
             {"E-b", {"1e9", "bond Young's modulus E_b, Pa"}},
             {"sigma-b", {"1e6", "bond tensile strength sigma_b, Pa"}},
             {"tau-b", {"0", "bond shear strength tau_b, Pa (0: = sigma_b)"}},
@@ -66,16 +70,19 @@ public:
             {"dt", {"paper", "time step, s; 'paper' = min(2e-6, dt-factor x stable), 'auto' = dt-factor x stable"}},
             {"dt-factor", {"0.5", "fraction of the stable time step for 'paper' and 'auto'"}},
             {"force-dt", {"0", "accept a --dt above the stable limit", true}},
-            {"speed", {"0.002", "loading speed, m/s"}},
+            {"speed", {value(paper.speed), "loading speed, m/s"}},
             {"dim", {"2", "2: disks of thickness b; 3: close-packed spheres filling b"}},
             {"packing", {"hcp", "3D stacking of the layers: hcp or fcc"}},
             {"contact-bonded", {"1", "contacts act between bonded particles too (0/1)"}},
             {"local-damping", {"0", "Cundall local damping alpha in [0, 1) (0: off)"}},
-            {"length", {bend ? "0.7" : "0.25", bend ? "beam length L, m" : "specimen height, m"}},
-            {"height", {bend ? "0.07" : "0.1", bend ? "nominal beam height h, m" : "specimen width h, m"}},
-            {"thickness", {bend ? "0.07" : "0.1", "thickness b, m"}},
-            {"span", {"0.5", "support distance l, m (bending)"}},
-            {"tool-radius", {"0.01", "pin and support radius, m (bending)"}},
+            // the long side and the section h (bending: along x and y; compression: along y and x)
+            {"length",
+             {value(bend ? paper.width : paper.height), bend ? "beam length L, m" : "specimen height, m"}},
+            {"height",
+             {value(bend ? paper.height : paper.width), bend ? "nominal beam height h, m" : "specimen width h, m"}},
+            {"thickness", {value(paper.thickness), "thickness b, m"}},
+            {"span", {value(paper.span), "support distance l, m (bending)"}},
+            {"tool-radius", {value(paper.tool_radius), "pin and support radius, m (bending)"}},
             {"tool-E", {"0", "Young's modulus of pin, supports, plates, Pa (0: = particle E)"}},
             {"modulus-from", {"gauge", "E_s from 'gauge' (on the specimen) or 'tool' (pin/plate travel)"}},
             {"sample", {"1e-4", "curve sample interval, s of simulated time"}},
@@ -285,8 +292,10 @@ inline run::params to_params(const options& o) {
     p.contact_bonded = o.flag("contact-bonded");
     p.local_damping = o.num("local-damping", false, true);
     if (p.local_damping >= 1.0) throw usage_error("--local-damping must be below 1");
-    p.length = o.num("length");
-    p.height = o.num("height");
+    const bool bend = p.kind == floe::scene::test_kind::bending;
+    const double length = o.num("length"), height = o.num("height");
+    p.width = bend ? length : height;
+    p.height = bend ? height : length;
     p.thickness = o.num("thickness");
     p.span = o.num("span");
     p.tool_radius = o.num("tool-radius");
@@ -301,6 +310,7 @@ inline run::params to_params(const options& o) {
     const std::string from = o.str("modulus-from");
     if (from != "gauge" && from != "tool") throw usage_error("--modulus-from must be 'gauge' or 'tool'");
     p.test.modulus_from = from == "gauge" ? floe::measure::deformation::gauge : floe::measure::deformation::tool;
+    p.test = p.test_options();
     return p;
 }
 
@@ -334,27 +344,31 @@ inline run::outputs to_outputs(const options& o) {
     return out;
 }
 
-/// Builds, runs and reports one specimen test.
-inline int run_and_report(const options& o) {
-    const run::params p = to_params(o);
-    const run::outputs out = to_outputs(o);
-    const bool bar = !o.flag("quiet") && isatty(fileno(stderr));
-    auto last = std::chrono::steady_clock::now() - std::chrono::seconds(1);
-    std::signal(SIGINT, request_stop);
-    std::signal(SIGTERM, request_stop);
-    const auto r = run::run_specimen(
-        p,
-        [&](double t, double load, std::size_t broken) {
-            if (!bar) return;
-            const auto now = std::chrono::steady_clock::now();
-            if (now - last < std::chrono::milliseconds(200)) return; // a few updates a second
-            last = now;
-            fmt::print(stderr, "\r t = {:8.4f} s  P = {:10.2f} N  broken {:6}", t, load, broken);
-        },
-        out);
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-    if (bar) fmt::print(stderr, "\n");
+/// The progress line on a terminal: time, load and broken bonds, a few times a second.
+class progress_bar {
+public:
+    explicit progress_bar(bool on) : on_(on) {}
+
+    void operator()(double t, double load, std::size_t broken) {
+        if (!on_) return;
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_ < std::chrono::milliseconds(200)) return; // a few updates a second
+        last_ = now;
+        fmt::print(stderr, "\r t = {:8.4f} s  P = {:10.2f} N  broken {:6}", t, load, broken);
+    }
+    /// Ends the line.
+    void done() const {
+        if (on_) fmt::print(stderr, "\n");
+    }
+
+private:
+    bool on_;
+    std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+};
+
+/// Writes what the options ask of a finished or stopped run (the curve, the break log) and
+/// prints its report; returns the exit code.
+inline int write_and_report(const options& o, const run::report& r) {
     if (r.outcome.interrupted) {
         // the curve so far: to --csv, or beside the checkpoint
         const std::string csv = o.str("csv").empty() ? r.checkpoint_written + ".csv" : o.str("csv");
@@ -369,8 +383,12 @@ inline int run_and_report(const options& o) {
     return print_report(r, o.flag("json"));
 }
 
-/// main() of both examples.
-inline int main(int argc, char** argv, floe::scene::test_kind kind) {
+/// main() of both examples: parses the command line of the test `kind` (--help prints it),
+/// refuses a scene too big for the machine, runs `test(params, outputs, progress)`, which
+/// returns the run::report, writes the outputs and prints the report. Returns the exit code;
+/// what `test` throws ends as guarded_main says.
+template <class Test>
+int specimen_main(int argc, char** argv, floe::scene::test_kind kind, Test&& test) {
     return guarded_main([&] {
         options o(kind);
         o.parse(argc, argv);
@@ -378,7 +396,17 @@ inline int main(int argc, char** argv, floe::scene::test_kind kind) {
             o.print_help(argv[0]);
             return 0;
         }
-        return run_and_report(o);
+        const run::params p = to_params(o);
+        const run::outputs out = to_outputs(o);
+        progress_bar bar(!o.flag("quiet") && isatty(fileno(stderr)));
+        std::signal(SIGINT, request_stop);
+        std::signal(SIGTERM, request_stop);
+        run::check_size(p);
+        const run::report r = test(p, out, bar);
+        std::signal(SIGINT, SIG_DFL);
+        std::signal(SIGTERM, SIG_DFL);
+        bar.done();
+        return write_and_report(o, r);
     });
 }
 

@@ -88,7 +88,7 @@ inline std::string to_json(const run::report& r) {
         .add("speed", r.in.speed)
         .add("steps", r.steps)
         .add("dt", r.dt)
-        .add("dt_rule", r.dt_rule)
+        .add("dt_rule", r.time_step_rule())
         .add("dt_critical", r.dt_critical)
         .add("simulated_seconds", r.simulated)
         .add("wall_seconds", r.wall)
@@ -231,7 +231,7 @@ inline int print_report(const run::report& r, bool json) {
                bend ? "three-point bending" : "uniaxial compression", p.dim, p.d, r.specimen.specimen_particles,
                r.bonds, r.specimen.h, r.specimen.h_over_d);
     fmt::print("dt = {:.3g} s ({}; stable limit {:.3g} s), {} steps, {:.3f} s simulated, {:.1f} s wall on {} thread{}\n",
-               r.dt, r.dt_rule, r.dt_critical, r.steps, r.simulated, r.wall, r.threads, r.threads == 1 ? "" : "s");
+               r.dt, r.time_step_rule(), r.dt_critical, r.steps, r.simulated, r.wall, r.threads, r.threads == 1 ? "" : "s");
     const std::string breaks =
         r.broken == 0 ? std::string("no bond broke")
                       : fmt::format("broken bonds: {} ({} in tension, {} in shear), first at t = {:.4f} s", r.broken,

@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
-// One specimen test from a flat set of parameters: builds the scene, picks the time step, runs
-// it to failure and returns what was measured. Shared by the two test examples, the paper
-// validation sweeps and the calibration.
+// The parts of a specimen test that are not its physics, shared by the two test examples (which
+// spell the physics out in their main), and `run_specimen`, one whole test from a flat set of
+// parameters, for the programs that run many (the calibration, the paper validation and trade
+// study tools, the strength sweep test). The steps are the examples' own: the model, the
+// paper's specimen (floe::scene::paper_specimen), its bonds, the time step
+// (floe::scene::paper_time_step), floe::measure::run_specimen_test and the analysis.
 #pragma once
 
 #include "scene_size.hpp"
@@ -21,8 +24,8 @@
 #include <chrono>
 #include <csignal>
 #include <ctime>
-#include <optional>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,40 +41,58 @@ struct params {
     double e_particle = 0.0; ///< 0: = e_b
     double e_tool = 0.0;     ///< 0: = particle modulus
     double nu = 0.3, mu = 0.015, rho = 920.0, restitution = 0.3;
-    std::string dt_rule = "paper"; ///< "paper", "auto" or "given"
-    double dt = 2e-6;              ///< with "given"
-    double dt_factor = 0.5;
+    std::string dt_rule = "paper"; ///< "paper" (floe::scene::paper_time_step), "auto" or "given"
+    double dt = floe::scene::paper_dt; ///< with "given"
+    double dt_factor = 0.5;            ///< of the stable step, for "paper" and "auto"
     bool force_dt = false;
-    double speed = 0.002;
+    double speed = floe::scene::paper_specimen(kind, d).speed; ///< the paper's 2 mm/s
     bool contact_bonded = true;
-    double length = 0.0, height = 0.0, thickness = 0.0; ///< 0: the paper's for the test kind
-    double span = 0.5, tool_radius = 0.01;
+    /// The specimen's sizes as in floe::scene::specimen_spec (x, y, z), the span and the tool
+    /// radius; 0: the paper's for the test kind.
+    double width = 0.0, height = 0.0, thickness = 0.0, span = 0.0, tool_radius = 0.0;
     floe::measure::test_options test;
     unsigned threads = 1; ///< for the step; 0: every thread OpenMP offers
     double local_damping = 0.0; ///< Cundall's alpha, 0: off
     bool force_size = false;    ///< build a scene even when it looks too big for this machine (scene_size.hpp)
 
+    /// Sets in `spec` (the paper's, from floe::scene::paper_specimen) what these parameters
+    /// change: the sizes, span and tool radius that are set, the speed, the 3D packing.
+    void apply_to(floe::scene::specimen_spec& spec) const {
+        if (width != 0.0) spec.width = width;
+        if (height != 0.0) spec.height = height;
+        if (thickness != 0.0) spec.thickness = thickness;
+        if (span != 0.0) spec.span = span;
+        if (tool_radius != 0.0) spec.tool_radius = tool_radius;
+        spec.speed = speed;
+        spec.packing = packing;
+    }
+
     /// The paper's specimen dimensions for the test kind where not set.
     void fill_geometry() {
-        const bool bend = kind == floe::scene::test_kind::bending;
-        if (length == 0.0) length = bend ? 0.7 : 0.25;
-        if (height == 0.0) height = bend ? 0.07 : 0.1;
-        if (thickness == 0.0) thickness = bend ? 0.07 : 0.1;
+        const auto s = spec();
+        width = s.width;
+        height = s.height;
+        thickness = s.thickness;
+        span = s.span;
+        tool_radius = s.tool_radius;
     }
 
     /// The specimen's geometry and loading (materials are the simulation's to assign).
     [[nodiscard]] floe::scene::specimen_spec spec() const {
-        floe::scene::specimen_spec s;
-        s.kind = kind;
-        s.d = d;
-        s.length = length;
-        s.height = height;
-        s.thickness = thickness;
-        s.span = span;
-        s.tool_radius = tool_radius;
-        s.speed = speed;
-        s.packing = packing;
+        auto s = floe::scene::paper_specimen(kind, d);
+        apply_to(s);
         return s;
+    }
+
+    /// Young's modulus of the specimen particles (contacts), Pa.
+    [[nodiscard]] double particle_modulus() const { return e_particle > 0 ? e_particle : e_b; }
+    /// Young's modulus of the pin and supports or the plates, Pa.
+    [[nodiscard]] double tool_modulus() const { return e_tool > 0 ? e_tool : particle_modulus(); }
+
+    /// The deformation measure E_s is not taken from (the report gives E_s by both).
+    [[nodiscard]] floe::measure::deformation other_measure() const {
+        return test.modulus_from == floe::measure::deformation::gauge ? floe::measure::deformation::tool
+                                                                      : floe::measure::deformation::gauge;
     }
 
     /// A stress the specimen will not reach, for the automatic tool travel limit
@@ -84,6 +105,13 @@ struct params {
     }
     static constexpr double strength_bound_bending = 4.0;
     static constexpr double strength_bound_compression = 15.0;
+
+    /// The test's options with the automatic travel limit's strength bound filled in.
+    [[nodiscard]] floe::measure::test_options test_options() const {
+        floe::measure::test_options t = test;
+        if (!(t.strength_bound > 0.0)) t.strength_bound = strength_bound();
+        return t;
+    }
 };
 
 /// What a run writes besides its results, and where it starts from. Intervals count load-curve
@@ -108,7 +136,6 @@ struct report {
     floe::scene::specimen specimen;
     std::size_t bonds = 0, all_particles = 0;
     double dt = 0.0, dt_critical = 0.0;
-    std::string dt_rule;
     std::uint64_t steps = 0;
     double simulated = 0.0, wall = 0.0;
     double cpu = 0.0; ///< s of this process's CPU time over the run (one thread: the wall time less other work's)
@@ -128,132 +155,205 @@ struct report {
     [[nodiscard]] double e_s_tool() const {
         return in.test.modulus_from == floe::measure::deformation::tool ? outcome.result.modulus : other.modulus;
     }
+    /// How `dt` was chosen: "paper" (the paper's 2e-6 s), "stable" (the paper's rule, capped by
+    /// the stable step), "auto" (a fraction of the stable step) or "given".
+    [[nodiscard]] std::string time_step_rule() const {
+        if (in.dt_rule == "paper") return dt < floe::scene::paper_dt ? "stable" : "paper";
+        return in.dt_rule;
+    }
+
+    /// What the run left in `sim`: particles, threads, steps, simulated time, the broken bonds
+    /// and the energy ledger.
+    template <class Sim>
+    void record(Sim& sim) {
+        all_particles = sim.particles().size();
+        threads = sim.threads();
+        steps = sim.step_count();
+        simulated = sim.time();
+        broken = sim.breaks().size();
+        breaks = sim.breaks();
+        modes = floe::io::break_counts(breaks);
+        energy = sim.energy();
+    }
 };
 
-/// The run with the dimension's scalar and the integrator `Integ` chosen at compile time (the
-/// examples use double and velocity Verlet; `trade_study` the others too). The energy ledger
-/// is on: its cost is within the noise of a run (docs/performance-notes.md).
+/// The time step of `in.dt_rule` at the stable step `critical`: the paper's rule
+/// (floe::scene::paper_time_step), `dt_factor` of the stable step, or the given one.
+[[nodiscard]] inline double time_step(const params& in, double critical) {
+    if (in.dt_rule == "paper") return floe::scene::paper_time_step(critical, in.dt_factor);
+    if (in.dt_factor > 1.0 || !(in.dt_factor > 0.0)) throw floe::invalid_argument("dt factor must lie in (0, 1]");
+    return in.dt_rule == "auto" ? in.dt_factor * critical : in.dt;
+}
+
+/// Throws floe::invalid_argument, naming --speed, when the drive moves the tool more than half
+/// a radius per time step `dt` (the step's guard would stop the run there).
+inline void check_drive(const params& in, double dt) {
+    const bool bend = in.kind == floe::scene::test_kind::bending;
+    const double tool_r = bend ? in.spec().tool_radius : in.d / 2;
+    if (in.speed * dt > 0.5 * tool_r)
+        throw floe::invalid_argument(fmt::format(
+            "--speed {:g} m/s moves the {} {:.3g} of its radius per time step of {:.3g} s, faster than the step "
+            "resolves (half a radius): --speed {:.3g} at most",
+            in.speed, bend ? "pin" : "top plate", in.speed * dt / tool_r, dt, 0.5 * tool_r / dt));
+}
+
+/// Throws std::invalid_argument with the counts when the scene of `in` would not fit this
+/// machine's memory (scene_size.hpp), unless `in.force_size`.
+inline void check_size(const params& in) {
+    if (in.force_size) return;
+    const auto spec = in.spec();
+    const bool bend = in.kind == floe::scene::test_kind::bending;
+    // in the order of the examples' --length and --height
+    require_fits(estimate_size(spec, in.dim), machine_memory(),
+                 fmt::format("--d {:g} with a {:g} x {:g} x {:g} m specimen{}", in.d, bend ? spec.width : spec.height,
+                             bend ? spec.height : spec.width, spec.thickness, in.dim == 3 ? " in 3D" : ""));
+}
+
+/// Wall-clock and CPU time since construction, s.
+class stopwatch {
+public:
+    [[nodiscard]] double wall() const {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_).count();
+    }
+    [[nodiscard]] double cpu() const { return double(std::clock() - cpu_) / CLOCKS_PER_SEC; }
+
+private:
+    std::chrono::steady_clock::time_point wall_ = std::chrono::steady_clock::now();
+    std::clock_t cpu_ = std::clock();
+};
+
+/// The outputs of one run of `sim` (`outputs`): built once the scene and its time step are set,
+/// it resumes a `--restart` checkpoint into `sim` and `state()`, opens the ParaView series, and,
+/// passed to floe::measure::run_specimen_test as its `after_sample`, writes frames, checkpoints
+/// and crack snapshots, and stops the run on a stop request. `finish` writes what a run that
+/// ended writes last.
+template <class Sim>
+class recorder {
+public:
+    recorder(Sim& sim, const floe::scene::specimen& specimen, const params& in, const outputs& out)
+        : sim_(sim), specimen_(specimen), out_(out) {
+        if (!out.restart.empty()) {
+            floe::io::load_checkpoint(out.restart, sim, state_); // keeps the thread count set before
+            resumed_ = true;
+        }
+        const bool bend = in.kind == floe::scene::test_kind::bending;
+        title_ = fmt::format("{}{}, d = {:g} mm, {:g} mm/s", bend ? "three-point bending" : "uniaxial compression",
+                             in.dim == 3 ? " (3D)" : "", 1e3 * in.d, 1e3 * in.speed);
+        if (!out.vtk_dir.empty()) {
+            vtk_.emplace(out.vtk_dir, bend ? "bending" : "compression");
+            if (resumed_) vtk_->resume(sim.time()); // continues the series the first part wrote
+            else vtk_->write(sim);
+        }
+        if (resumed_) // the moments already passed (their pictures were taken before the stop)
+            for (const auto& c : state_.curve) (void)moments_.after_sample(c.time, c.load, c.broken);
+    }
+
+    /// The test's state: a fresh one, or the resumed checkpoint's.
+    [[nodiscard]] floe::measure::test_state& state() noexcept { return state_; }
+
+    /// After each sample: false asks the run to stop (a stop request, the checkpoint written).
+    bool operator()(const Sim&, const floe::measure::test_state&) {
+        ++samples_;
+        if (!out_.png_dir.empty()) {
+            const auto& c = state_.curve.back();
+            for (const auto& tag : moments_.after_sample(c.time, c.load, c.broken)) snapshot(tag);
+        }
+        if (vtk_ && samples_ % out_.vtk_every == 0) vtk_->write(sim_);
+        if (out_.stop != nullptr && *out_.stop != 0) {
+            save(out_.checkpoint.empty() ? out_.interrupted_checkpoint : out_.checkpoint);
+            return false;
+        }
+        if (!out_.checkpoint.empty() && out_.checkpoint_every > 0 && samples_ % out_.checkpoint_every == 0)
+            save(out_.checkpoint);
+        return true;
+    }
+
+    /// The last VTK frame and pictures of a run that ended (not of one stopped on request), and
+    /// in `r` whether it was resumed and the last checkpoint written.
+    void finish(report& r) {
+        if (!r.outcome.interrupted) {
+            if (vtk_ && samples_ % out_.vtk_every != 0) vtk_->write(sim_); // the last state
+            if (!out_.png_dir.empty() && !state_.curve.empty()) {
+                if (!r.outcome.failed) snapshot("end"); // stopped at the time limit or by the guard
+                else if (const auto tag = moments_.finished()) snapshot(*tag);
+                snap::write_load_curve(state_.curve, out_.png_dir, moments_.marks(), title_);
+            }
+        }
+        r.resumed = resumed_;
+        r.checkpoint_written = checkpoint_written_;
+    }
+
+private:
+    void snapshot(const std::string& tag) {
+        const auto& c = state_.curve.back();
+        const auto stress = floe::measure::particle_stress(sim_);
+        snap::write_snapshot(sim_, stress, specimen_, out_.png_dir, tag,
+                             fmt::format("{}: {}, t = {:.4f} s, P = {:.0f} N, {} broken bonds", title_, tag,
+                                         c.time - state_.t0, c.load, c.broken));
+    }
+    void save(const std::string& path) {
+        floe::io::save_checkpoint(path, floe::io::checkpoint_note{out_.note}, sim_, state_);
+        checkpoint_written_ = path;
+    }
+
+    Sim& sim_;
+    const floe::scene::specimen& specimen_;
+    const outputs& out_;
+    floe::measure::test_state state_;
+    bool resumed_ = false;
+    std::string title_;
+    std::optional<floe::io::vtk_series> vtk_;
+    snap::moments moments_;
+    std::size_t samples_ = 0;
+    std::string checkpoint_written_;
+};
+
+/// One whole test with the dimension's scalar and the integrator `Integ` chosen at compile time
+/// (the examples use double and velocity Verlet; `trade_study` the others too), the steps of the
+/// examples' main. The energy ledger is on: its cost is within the noise of a run
+/// (docs/performance-notes.md). `progress(time, load, broken bonds)` after every sample.
 template <class Integ = floe::integrate::velocity_verlet, class Dim, class Progress>
 report run_with(params in, Dim dim, Progress&& progress, const outputs& out = {}) {
     using model = floe::model<Dim, floe::contact::hertz, floe::bond::parallel_bond, Integ, floe::track_energy>;
     using S = typename Dim::scalar;
     in.fill_geometry();
-    const double e_particle = in.e_particle > 0 ? in.e_particle : in.e_b;
-    const double e_tool = in.e_tool > 0 ? in.e_tool : e_particle;
-    floe::contact::hertz contact{{.restitution = in.restitution, .friction = in.mu}};
-    floe::bond::parallel_bond bond{{.youngs_modulus = in.e_b,
-                                    .stiffness_ratio = in.lambda_ns,
-                                    .radius_factor = in.lambda_r,
-                                    .tensile_strength = in.sigma_b,
-                                    .shear_strength = in.tau_b}};
+    in.test = in.test_options();
+    const floe::contact::hertz contact{{.restitution = in.restitution, .friction = in.mu}};
+    const floe::bond::parallel_bond bond{{.youngs_modulus = in.e_b,
+                                          .stiffness_ratio = in.lambda_ns,
+                                          .radius_factor = in.lambda_r,
+                                          .tensile_strength = in.sigma_b,
+                                          .shear_strength = in.tau_b}};
     floe::simulation<model> sim{dim, contact, bond};
-    floe::scene::specimen_spec spec = in.spec();
-    spec.material = sim.add_material({S(in.rho), S(e_particle), S(in.nu)});
-    spec.tool_material = sim.add_material({S(in.rho), S(e_tool), S(in.nu)});
 
+    auto spec = floe::scene::paper_specimen(in.kind, in.d);
+    in.apply_to(spec);
+    spec.material = sim.add_material({S(in.rho), S(in.particle_modulus()), S(in.nu)});
+    spec.tool_material = sim.add_material({S(in.rho), S(in.tool_modulus()), S(in.nu)});
     report r;
+    r.in = in;
     r.specimen = floe::scene::build_specimen(sim, spec);
     r.bonds = floe::scene::bond_specimen(sim, r.specimen);
-    r.all_particles = sim.particles().size();
     sim.set_contact_between_bonded(in.contact_bonded);
-    const bool bend = in.kind == floe::scene::test_kind::bending;
-    if (!(in.test.strength_bound > 0.0)) in.test.strength_bound = in.strength_bound();
-    r.in = in;
 
-    // DESIGN section 5: the paper's 2e-6 s is above the stable limit at small d
     r.dt_critical = sim.critical_time_step();
-    if (in.dt_factor > 1.0 || !(in.dt_factor > 0.0)) throw floe::invalid_argument("dt factor must lie in (0, 1]");
-    if (in.dt_rule == "paper") {
-        r.dt = std::min(2e-6, in.dt_factor * r.dt_critical);
-        r.dt_rule = r.dt < 2e-6 ? "stable" : "paper";
-    } else if (in.dt_rule == "auto") {
-        r.dt = in.dt_factor * r.dt_critical;
-        r.dt_rule = "auto";
-    } else {
-        r.dt = in.dt;
-        r.dt_rule = "given";
-    }
-    // the drive moves the tool at most half a radius a step (the step's guard stops a run there)
-    const double tool_r = bend ? in.tool_radius : in.d / 2;
-    if (in.speed * r.dt > 0.5 * tool_r)
-        throw floe::invalid_argument(fmt::format(
-            "--speed {:g} m/s moves the {} {:.3g} of its radius per time step of {:.3g} s, faster than the step "
-            "resolves (half a radius): --speed {:.3g} at most",
-            in.speed, bend ? "pin" : "top plate", in.speed * r.dt / tool_r, r.dt, 0.5 * tool_r / r.dt));
+    r.dt = time_step(in, r.dt_critical);
+    check_drive(in, r.dt);
     sim.set_time_step(r.dt, in.force_dt ? floe::time_step_check::force : floe::time_step_check::enforce);
     sim.set_threads(in.threads);
-    r.threads = sim.threads();
     sim.set_local_damping(in.local_damping);
 
-    floe::measure::test_state state;
-    if (!out.restart.empty()) {
-        floe::io::load_checkpoint(out.restart, sim, state); // keeps the thread count set above
-        r.resumed = true;
-    }
-    const std::string scene_title =
-        fmt::format("{}{}, d = {:g} mm, {:g} mm/s", bend ? "three-point bending" : "uniaxial compression",
-                    in.dim == 3 ? " (3D)" : "", 1e3 * in.d, 1e3 * in.speed);
-    std::optional<floe::io::vtk_series> vtk;
-    if (!out.vtk_dir.empty()) {
-        vtk.emplace(out.vtk_dir, bend ? "bending" : "compression");
-        if (r.resumed) vtk->resume(sim.time()); // continues the series the first part wrote
-        else vtk->write(sim);
-    }
-    snap::moments moments;
-    if (r.resumed) // the moments already passed (their pictures were taken before the stop)
-        for (const auto& c : state.curve) (void)moments.after_sample(c.time, c.load, c.broken);
-    const auto snapshot = [&](const std::string& tag) {
-        const auto& c = state.curve.back();
-        const auto stress = floe::measure::particle_stress(sim);
-        snap::write_snapshot(sim, stress, r.specimen, out.png_dir, tag,
-                             fmt::format("{}: {}, t = {:.4f} s, P = {:.0f} N, {} broken bonds", scene_title, tag,
-                                         c.time - state.t0, c.load, c.broken));
-    };
-    std::size_t samples = 0;
-    const auto save = [&](const std::string& path) {
-        floe::io::save_checkpoint(path, floe::io::checkpoint_note{out.note}, sim, state);
-        r.checkpoint_written = path;
-    };
-    const auto after_sample = [&](const auto&, const floe::measure::test_state&) {
-        ++samples;
-        if (!out.png_dir.empty()) {
-            const auto& c = state.curve.back();
-            for (const auto& tag : moments.after_sample(c.time, c.load, c.broken)) snapshot(tag);
-        }
-        if (vtk && samples % out.vtk_every == 0) vtk->write(sim);
-        if (out.stop != nullptr && *out.stop != 0) {
-            save(out.checkpoint.empty() ? out.interrupted_checkpoint : out.checkpoint);
-            return false;
-        }
-        if (!out.checkpoint.empty() && out.checkpoint_every > 0 && samples % out.checkpoint_every == 0)
-            save(out.checkpoint);
-        return true;
-    };
-    const auto start = std::chrono::steady_clock::now();
-    const std::clock_t cpu_start = std::clock();
+    recorder rec(sim, r.specimen, in, out);
+    const stopwatch clock;
     r.outcome = floe::measure::run_specimen_test(
-        sim, r.specimen, in.test, state, [&](double t, double load) { progress(t, load, sim.breaks().size()); },
-        after_sample);
-    r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    r.cpu = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-    if (!r.outcome.interrupted) {
-        if (vtk && samples % out.vtk_every != 0) vtk->write(sim); // the last state
-        if (!out.png_dir.empty() && !state.curve.empty()) {
-            if (!r.outcome.failed) snapshot("end"); // stopped at the time limit or by the guard
-            else if (const auto tag = moments.finished()) snapshot(*tag);
-            snap::write_load_curve(state.curve, out.png_dir, moments.marks(), scene_title);
-        }
-    }
-    r.steps = sim.step_count();
-    r.simulated = sim.time();
-    r.broken = sim.breaks().size();
-    r.breaks = sim.breaks();
-    r.modes = floe::io::break_counts(r.breaks);
-    r.energy = sim.energy();
-    const auto other_measure = in.test.modulus_from == floe::measure::deformation::gauge
-                                   ? floe::measure::deformation::tool
-                                   : floe::measure::deformation::gauge;
-    r.other = floe::measure::analyse(r.specimen, r.outcome.curve, other_measure, r.outcome.gauge_length);
+        sim, r.specimen, in.test, rec.state(), [&](double t, double load) { progress(t, load, sim.breaks().size()); },
+        rec);
+    r.wall = clock.wall();
+    r.cpu = clock.cpu();
+    rec.finish(r);
+
+    r.other = floe::measure::analyse(r.specimen, r.outcome.curve, in.other_measure(), r.outcome.gauge_length);
+    r.record(sim);
     return r;
 }
 
@@ -261,10 +361,7 @@ report run_with(params in, Dim dim, Progress&& progress, const outputs& out = {}
 template <class Progress>
 report run_specimen(params in, Progress&& progress, const outputs& out = {}) {
     in.fill_geometry();
-    if (!in.force_size)
-        require_fits(estimate_size(in.spec(), in.dim), machine_memory(),
-                     fmt::format("--d {:g} with a {:g} x {:g} x {:g} m specimen{}", in.d, in.length, in.height,
-                                 in.thickness, in.dim == 3 ? " in 3D" : ""));
+    check_size(in);
     if (in.dim == 2) return run_with(in, floe::disk2d<double>{in.thickness}, progress, out);
     if (in.dim == 3) return run_with(in, floe::sphere3d<double>{}, progress, out);
     throw floe::invalid_argument("dimension must be 2 or 3, got " + std::to_string(in.dim));

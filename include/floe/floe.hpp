@@ -25,6 +25,7 @@
 #include <floe/measure/gauge.hpp>
 #include <floe/measure/load_curve.hpp>
 #include <floe/measure/specimen_test.hpp>
+#include <floe/scene/bonding.hpp>
 #include <floe/scene/granular_box.hpp>
 #include <floe/scene/lattice.hpp>
 #include <floe/scene/specimen.hpp>

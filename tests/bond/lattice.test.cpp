@@ -93,7 +93,7 @@ struct lattice {
             x0.emplace_back(s.x, s.y);
             centre += x0.back() / double(sites.size());
         }
-        bonds_made = sim.bond_touching();
+        bonds_made = floe::scene::bond_touching(sim);
     }
     /// Bonds expected: n_r - 1 along each row, and two per site of every shorter (odd) row to each
     /// neighbouring full row.

@@ -45,7 +45,7 @@ Sim small_scene(std::size_t n) {
         s.motion = k == 0 ? floe::motion::fixed : floe::motion::free;
         sim.add_particle(s);
     }
-    if constexpr (Sim::has_bonds) sim.bond_touching(0.05);
+    if constexpr (Sim::has_bonds) floe::scene::bond_touching(sim, 0.05);
     sim.set_time_step_fraction(0.2);
     sim.step(5);
     return sim;

@@ -51,7 +51,7 @@ sim_type pulled_lattice() {
         }
         sim.add_particle(p);
     }
-    sim.bond_touching();
+    floe::scene::bond_touching(sim);
     sim.set_time_step_fraction(0.3);
     return sim;
 }

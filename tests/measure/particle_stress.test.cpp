@@ -231,7 +231,7 @@ floe::simulation<Model> jostled_packing(bool contact_between_bonded, std::size_t
         }
         add(sim, x, d / 2 * (1.0 + 0.01 * jitter(k, 0)), motion::free, v, w);
     }
-    sim.bond_touching(0.03);
+    floe::scene::bond_touching(sim, 0.03);
     for (std::size_t b = 0; b < sim.bonds().size(); b += 3) sim.bonds().break_bond(b);
     sim.set_contact_between_bonded(contact_between_bonded);
     sim.set_time_step_fraction(0.2);
@@ -391,7 +391,7 @@ TEST_CASE("particle stress: a hexagonal lattice under uniaxial strain carries th
         const Eigen::Vector3d x(s.x, s.y, 0.0);
         add(sim, x, d / 2, motion::driven, Eigen::Vector3d(rate * (x - centre)[0], 0.0, 0.0));
     }
-    sim.bond_touching();
+    floe::scene::bond_touching(sim);
     sim.set_time_step(dt);
     sim.step(steps);
 

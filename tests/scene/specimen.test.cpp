@@ -85,9 +85,9 @@ TEST_SUITE("scene") {
 
     TEST_CASE("specimen: the bending beam at d = 10 mm has the paper geometry and touching tools") {
         using model = floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::parallel_bond>;
-        floe::simulation<model> sim{floe::disk2d<double>{0.07}};
+        const auto spec = floe::scene::paper_specimen(floe::scene::test_kind::bending, 0.01);
+        floe::simulation<model> sim{floe::disk2d<double>{spec.thickness}};
         sim.add_material({});
-        floe::scene::specimen_spec spec;
         const auto sp = floe::scene::build_specimen(sim, spec);
         CHECK(sp.rows == 8);
         CHECK(sp.per_row == 70);
@@ -119,13 +119,9 @@ TEST_SUITE("scene") {
 
     TEST_CASE("specimen: the compression block has a plate particle on every end particle") {
         using model = floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::parallel_bond>;
-        floe::simulation<model> sim{floe::disk2d<double>{0.1}};
+        const auto spec = floe::scene::paper_specimen(floe::scene::test_kind::compression, 0.01);
+        floe::simulation<model> sim{floe::disk2d<double>{spec.thickness}};
         sim.add_material({});
-        floe::scene::specimen_spec spec;
-        spec.kind = floe::scene::test_kind::compression;
-        spec.length = 0.25;
-        spec.height = 0.1;
-        spec.thickness = 0.1;
         const auto sp = floe::scene::build_specimen(sim, spec);
         CHECK(sp.rows == 29);
         CHECK(sp.h == doctest::Approx(0.1));

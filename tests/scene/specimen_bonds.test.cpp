@@ -84,8 +84,7 @@ TEST_SUITE("scene") {
                 const auto [nd, sp] = bonded<double, 3>(spec);
                 const auto [nf, spf] = bonded<float, 3>(spec);
                 CHECK(nf == nd);
-                const double along = kind == test_kind::bending ? spec.length : spec.height;
-                CHECK(sp.per_row == static_cast<std::size_t>(std::floor(along / spec.d + 1e-9)));
+                CHECK(sp.per_row == static_cast<std::size_t>(std::floor(spec.width / spec.d + 1e-9)));
                 const auto sites = floe::scene::hex_sites(sp.rows, sp.per_row, sp.layers, spec.d, 0, 0, 0, st);
                 CHECK(nd == touching_pairs(sites, spec.d));
             }
@@ -109,7 +108,7 @@ std::size_t touching_bonds(double d) {
     floe::scene::specimen_spec spec;
     spec.d = d;
     floe::scene::build_specimen(sim, spec);
-    return sim.bond_touching();
+    return floe::scene::bond_touching(sim);
 }
 } // namespace
 

@@ -9,6 +9,8 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
+#include <limits>
 #include <string>
 
 namespace {
@@ -48,6 +50,52 @@ void check_shape(test_kind kind, double d, floe::scene::stacking packing = floe:
 } // namespace
 
 TEST_SUITE("scene") {
+    TEST_CASE("paper specimen: the geometry and loading of the paper's Fig. 2") {
+        constexpr auto bend = floe::scene::paper_specimen(test_kind::bending, 0.005);
+        static_assert(bend.width == 0.7 && bend.height == 0.07 && bend.thickness == 0.07); // L, h, b
+        CHECK(bend.kind == test_kind::bending);
+        CHECK(bend.d == 0.005);
+        CHECK(bend.span == 0.5);
+        CHECK(bend.tool_radius == 0.01);
+        CHECK(bend.speed == 0.002);
+        const auto comp = floe::scene::paper_specimen(test_kind::compression, 0.005);
+        CHECK(comp.kind == test_kind::compression);
+        CHECK(comp.width == 0.1);  // h
+        CHECK(comp.height == 0.25); // l, between the plates
+        CHECK(comp.thickness == 0.1);
+        CHECK(comp.speed == 0.002);
+        CHECK(comp.material == 0);
+        CHECK(comp.tool_material == 0);
+        // a default spec is the paper's beam at d = 10 mm
+        CHECK(floe::scene::specimen_spec{} == floe::scene::paper_specimen(test_kind::bending, 0.01));
+    }
+
+    TEST_CASE("paper time step: the paper's 2e-6 s, or a fraction of the stable step where smaller") {
+        using floe::scene::paper_time_step;
+        CHECK(floe::scene::paper_dt == 2e-6);
+        CHECK(paper_time_step(1e-5) == 2e-6);
+        CHECK(paper_time_step(3e-6) == 1.5e-6); // halving is exact
+        CHECK(paper_time_step(3e-6, 0.25) == 0.75e-6);
+        CHECK(paper_time_step(3e-6, 1.0) == 2e-6);
+        CHECK(paper_time_step(std::numeric_limits<double>::infinity()) == 2e-6);
+        for (const double f : {0.0, -0.5, 1.5, std::nan("")})
+            CHECK_THROWS_WITH_AS((void)paper_time_step(1e-6, f), doctest::Contains("must lie in (0, 1]"),
+                                 floe::invalid_argument);
+        for (const double c : {0.0, -1e-6, std::nan("")})
+            CHECK_THROWS_AS((void)paper_time_step(c), floe::invalid_argument);
+        // of a built scene: at its stable step (the beam at d = 10 mm is below the paper's step)
+        using model = floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::parallel_bond>;
+        const auto spec = floe_test::specimen_of(test_kind::bending, 0.01);
+        floe::simulation<model> sim{floe::disk2d<double>{spec.thickness}};
+        sim.add_material(floe_test::ice<double>());
+        const auto sp = floe::scene::build_specimen(sim, spec);
+        floe::scene::bond_specimen(sim, sp);
+        const double critical = sim.critical_time_step();
+        CHECK(paper_time_step(sim) == paper_time_step(critical));
+        CHECK(paper_time_step(sim, 0.3) == 0.3 * critical);
+        CHECK(paper_time_step(sim) < 2e-6);
+    }
+
     TEST_CASE("specimen spec: the paper's two specimens are valid") {
         CHECK(refusal(floe_test::specimen_of(test_kind::bending, 0.01)).empty());
         CHECK(refusal(floe_test::specimen_of(test_kind::compression, 0.01)).empty());
@@ -74,13 +122,17 @@ TEST_SUITE("scene") {
         s.height = 0.015;
         CHECK(says(refusal(s), "beam height 0.015 m is under 2 particle diameters"));
         s = bend;
-        s.length = 0.03;
+        s.width = 0.03;
         CHECK(says(refusal(s), "beam length 0.03 m is under 4 particle diameters"));
         auto comp = floe_test::specimen_of(test_kind::compression, 0.01);
         comp.tool_radius = 1e-9; // compression has no pin: its tool radius is not used
         CHECK(refusal(comp).empty());
-        comp.length = 0.03;
-        CHECK(says(refusal(comp), "specimen height 0.03 m"));
+        auto c = comp;
+        c.height = 0.03; // the height between the plates, along y as the beam's
+        CHECK(says(refusal(c), "specimen height 0.03 m is under 4 particle diameters"));
+        c = comp;
+        c.width = 0.015;
+        CHECK(says(refusal(c), "specimen width 0.015 m is under 2 particle diameters"));
     }
 
     TEST_CASE("specimen spec: shape_of counts what build_specimen builds") {

@@ -85,7 +85,7 @@ TEST_SUITE("scene") {
                             const auto s0 = p.position(p.index_of(sp.fixed[2 * l]));
                             const auto s1 = p.position(p.index_of(sp.fixed[2 * l + 1]));
                             CHECK(s1[0] - s0[0] == doctest::Approx(spec.span).epsilon(1e-12));
-                            CHECK(p.position(p.index_of(sp.loaded[l]))[0] == doctest::Approx(spec.length / 2).epsilon(1e-12));
+                            CHECK(p.position(p.index_of(sp.loaded[l]))[0] == doctest::Approx(spec.width / 2).epsilon(1e-12));
                         }
                     }
                 }

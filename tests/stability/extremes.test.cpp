@@ -150,7 +150,7 @@ lattice_sim make_lattice(const lattice_spec& s) {
         }
         sim.add_particle(p);
     }
-    sim.bond_touching();
+    floe::scene::bond_touching(sim);
     return sim;
 }
 
@@ -291,7 +291,7 @@ struct cantilever {
             const auto id = sim.add_particle(p);
             if (site.row == 0) tip = sim.particles().index_of(id);
         }
-        sim.bond_touching();
+        floe::scene::bond_touching(sim);
         y0 = double(sim.particles().x(1)[tip]);
     }
     [[nodiscard]] double deflection() const { return double(sim.particles().x(1)[tip]) - y0; }
@@ -786,7 +786,7 @@ TEST_SUITE("stability") {
         CHECK_THROWS_WITH_AS(sim.step(), doctest::Contains("empty"), floe::invalid_argument);
         CHECK(sim.step_count() == 0);
         CHECK(sim.time() == 0.0);
-        CHECK(sim.bond_touching() == 0);
+        CHECK(floe::scene::bond_touching(sim) == 0);
         CHECK_NOTHROW(sim.sort_particles());
         CHECK_NOTHROW(sim.check());
         const auto e = sim.energy();

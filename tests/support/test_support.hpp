@@ -87,20 +87,35 @@ floe::particle_id add_pressed_particle(Sim& sim, double r, double delta0, double
     return sim.add_particle(p);
 }
 
-/// The paper's specimen of the given kind (its default beam, or the 0.25 x 0.1 x 0.1 m
-/// compression block) at particle diameter d.
+/// The paper's specimen of the given kind at particle diameter d (`floe::scene::paper_specimen`),
+/// in 3D stacked as `packing`.
 [[nodiscard]] inline floe::scene::specimen_spec specimen_of(floe::scene::test_kind kind, double d,
                                                            floe::scene::stacking packing = floe::scene::stacking::hcp) {
-    floe::scene::specimen_spec spec;
-    spec.kind = kind;
-    spec.d = d;
+    auto spec = floe::scene::paper_specimen(kind, d);
     spec.packing = packing;
-    if (kind == floe::scene::test_kind::compression) {
-        spec.length = 0.25;
-        spec.height = 0.1;
-        spec.thickness = 0.1;
-    }
     return spec;
 }
 
+/// Whether the tests were compiled with OpenMP: without it a simulation runs on one thread, and
+/// a test that compares thread counts has nothing to compare (`FLOE_TEST_SKIP_UNLESS`).
+#ifdef _OPENMP
+inline constexpr bool has_openmp = true;
+#else
+inline constexpr bool has_openmp = false;
+#endif
+
 } // namespace floe_test
+
+/// In a test case: unless `condition` holds, ends the case at once with a MESSAGE that begins
+/// "floe_test: skipped:" and says `why` (a string literal). ctest reports such a case as
+/// skipped, not passed: tests/CMakeLists.txt gives the discovered cases that text as their
+/// SKIP_REGULAR_EXPRESSION. doctest's own `* doctest::skip()` decorator does not serve: doctest
+/// 2.4 leaves a case it skips out of `--list-test-cases`, so ctest would never learn of it, and
+/// the summary of a one-case run counts every other case as "skipped" too.
+#define FLOE_TEST_SKIP_UNLESS(condition, why)                                                     \
+    do {                                                                                          \
+        if (!(condition)) {                                                                       \
+            MESSAGE("floe_test: skipped: " why);                                                  \
+            return;                                                                               \
+        }                                                                                         \
+    } while (false)

@@ -24,23 +24,15 @@ using model = floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond
                           floe::integrate::velocity_verlet, floe::track_energy>;
 
 floe::measure::test_outcome run(floe::scene::test_kind kind) {
-    const bool bend = kind == floe::scene::test_kind::bending;
-    const double b = bend ? 0.07 : 0.1;
-    floe::simulation<model> sim{floe::disk2d<double>{b}, floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
+    auto spec = floe::scene::paper_specimen(kind, 0.01);
+    spec.speed = 0.02;
+    floe::simulation<model> sim{floe::disk2d<double>{spec.thickness},
+                                floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
                                 floe::bond::parallel_bond{{.youngs_modulus = 1e9, .tensile_strength = 1e6}}};
     sim.add_material({.density = 920, .youngs_modulus = 1e9, .poisson = 0.3});
-    floe::scene::specimen_spec spec;
-    spec.kind = kind;
-    spec.d = 0.01;
-    spec.speed = 0.02;
-    spec.thickness = b;
-    if (!bend) {
-        spec.length = 0.25;
-        spec.height = 0.1;
-    }
     const auto sp = floe::scene::build_specimen(sim, spec);
     floe::scene::bond_specimen(sim, sp);
-    sim.set_time_step(std::min(2e-6, 0.5 * sim.critical_time_step()));
+    sim.set_time_step(floe::scene::paper_time_step(sim));
     floe::measure::test_options opt;
     opt.sample_interval = 1e-5;
     const auto out = floe::measure::run_specimen_test(sim, sp, opt, [](double, double) {});

@@ -192,7 +192,7 @@ struct parallel_bond {
 
     /// Turns the stored shear force and moment with the bond (3D; nothing to do in 2D).
     template <class V, int D, int R>
-    static void turn(const kinematics<V, D, R>& k, V* h) noexcept {
+    FLOE_LANE_INLINE static void turn(const kinematics<V, D, R>& k, V* h) noexcept {
         if constexpr (D == 3) {
             using S = lane_scalar<V>;
             using F = history_fields<3>;
@@ -243,7 +243,7 @@ struct parallel_bond {
 
     /// Adds the step's increments (eqs. 11-14) to the history h of a bond with constants c.
     template <class V, int D, int R>
-    static void increment(const kinematics<V, D, R>& k, const V* c, V* h) noexcept {
+    FLOE_LANE_INLINE static void increment(const kinematics<V, D, R>& k, const V* c, V* h) noexcept {
         using F = history_fields<D>;
         h[F::normal] = h[F::normal] + c[kn_area] * k.u_n * k.dt;
         if constexpr (D == 2) {
@@ -266,7 +266,7 @@ struct parallel_bond {
 
     /// What the bond applies: its stored forces and moment.
     template <class V, int D, int R>
-    [[nodiscard]] static bond_force<V, D, R> force(const kinematics<V, D, R>&, const V*, const V* h) noexcept {
+    [[nodiscard]] FLOE_LANE_INLINE static bond_force<V, D, R> force(const kinematics<V, D, R>&, const V*, const V* h) noexcept {
         using F = history_fields<D>;
         bond_force<V, D, R> f;
         f.normal = h[F::normal];
@@ -277,7 +277,7 @@ struct parallel_bond {
 
     /// The section's loads from the history, with n the axis (for the twist in 3D).
     template <class V, int D>
-    [[nodiscard]] static bond_load<V> load(const V (&n)[D], const V* h) noexcept {
+    [[nodiscard]] FLOE_LANE_INLINE static bond_load<V> load(const V (&n)[D], const V* h) noexcept {
         using F = history_fields<D>;
         using std::abs;
         using std::sqrt;
@@ -311,7 +311,7 @@ struct parallel_bond {
     /// S W_b > 0 (and tau likewise by S W_p), so the common case needs no division. NaN
     /// stresses compare false here as in `check`.
     template <class V, int D>
-    [[nodiscard]] static auto may_break(const V (&n)[D], const V* c, const V* h) noexcept {
+    [[nodiscard]] FLOE_LANE_INLINE static auto may_break(const V (&n)[D], const V* c, const V* h) noexcept {
         using std::abs;
         const bond_load<V> l = load(n, h);
         const V eps(static_cast<lane_scalar<V>>(screen_margin));

@@ -36,7 +36,7 @@ inline constexpr int reevaluation_slack = 128;
 /// Turns a stored spring s (a displacement or a rotation, tangent to the contact) into the
 /// plane normal to n, keeping its length: the rigid rotation of the spring with the contact.
 template <class V, int D>
-inline void turn_into_tangent_plane(const V (&n)[D], V* s) noexcept {
+FLOE_LANE_INLINE void turn_into_tangent_plane(const V (&n)[D], V* s) noexcept {
     using std::copysign;
     using std::sqrt;
     const V zero(lane_scalar<V>(0));
@@ -65,7 +65,7 @@ inline void turn_into_tangent_plane(const V (&n)[D], V* s) noexcept {
 /// dt = 0, |f| >= cap within `reevaluation_slack`) f and the spring s are scaled down to the cap;
 /// the mask says where.
 template <class V, int N>
-[[nodiscard]] inline lane_mask<V> cap_spring(V (&f)[N], V* s, V cap, V dt) noexcept {
+[[nodiscard]] FLOE_LANE_INLINE lane_mask<V> cap_spring(V (&f)[N], V* s, V cap, V dt) noexcept {
     using S = lane_scalar<V>;
     using std::sqrt;
     V f2 = f[0] * f[0];
@@ -89,7 +89,7 @@ template <class V, int N>
 /// The force of a spring-dashpot contact with coefficients c and friction coefficient mu; xi:
 /// the pair's D history entries (the tangential spring, m), updated.
 template <class V, int D, int R>
-[[nodiscard]] inline contact_force<V, D, R> spring_dashpot(const kinematics<V, D, R>& k, const contact_coeffs<V>& c,
+[[nodiscard]] FLOE_LANE_INLINE contact_force<V, D, R> spring_dashpot(const kinematics<V, D, R>& k, const contact_coeffs<V>& c,
                                                            V mu, V* xi) noexcept {
     using S = lane_scalar<V>;
     contact_force<V, D, R> out;

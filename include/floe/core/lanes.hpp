@@ -13,6 +13,15 @@
 
 #include <concepts>
 
+/// Marks a law's per-pair formula for inlining into the loop that calls it: a law function is
+/// small per call but runs once per pair and step, and a call through memory costs more than its
+/// body (GCC leaves the 3D bond turn out of line otherwise).
+#if defined(__GNUC__) || defined(__clang__)
+#define FLOE_LANE_INLINE [[gnu::always_inline]] inline
+#else
+#define FLOE_LANE_INLINE inline
+#endif
+
 namespace floe {
 
 template <class V>

@@ -1,6 +1,15 @@
 // SPDX-License-Identifier: MIT
 /// @file
-/// The ice-beam paper's two lab tests as scenes (paper section 3.1, Fig. 2; DESIGN section 6).
+/// The ice-beam paper's two lab tests as scenes (paper section 3.1, Fig. 2, Table 1; DESIGN
+/// section 6), written once: `paper_specimen` gives the geometry and loading of either test at
+/// a particle diameter d, `paper_time_step` the time step they run at, and `build_specimen` and
+/// `bond_specimen` build a spec in a simulation. The examples, benchmarks, tools and tests all
+/// start from these.
+///
+/// A spec's sizes are along the axes, the same in both tests: `width` along x (the lattice
+/// rows), `height` along y (the loading direction), `thickness` along z. In the paper's symbols
+/// the bending beam is L = width long and h = height high; the compression block is h = width
+/// wide and l = height between its plates; b = thickness in both.
 ///
 /// Three-point bending: a beam of hexagonal rows (length 700 mm, nominal height 70 mm,
 /// thickness b = h_d = 70 mm) on two supports 500 mm apart, loaded at mid-span from the top by
@@ -50,19 +59,23 @@ namespace floe::scene {
 
 enum class test_kind { bending, compression };
 
-/// Geometry and loading of a specimen test, SI units.
+/// Geometry and loading of a specimen test, SI units. Each field means the same in both tests;
+/// `span` and `tool_radius` are the bending test's only (compression ignores them). The
+/// defaults are the paper's beam at d = 10 mm: `paper_specimen(test_kind::bending, 0.01)`.
 struct specimen_spec {
     test_kind kind = test_kind::bending;
     double d = 0.01;            ///< particle diameter
-    double length = 0.7;        ///< bending: beam length L; compression: nominal height
-    double height = 0.07;       ///< bending: nominal beam height h; compression: width h
-    double thickness = 0.07;    ///< b (2D: the disk thickness h_d; 3D: filled with HCP layers)
+    double width = 0.7;         ///< along x, the rows: beam length L; block width h
+    double height = 0.07;       ///< along y, the loading direction (nominal): beam height h; block height l
+    double thickness = 0.07;    ///< along z, b (2D: the disk thickness h_d; 3D: filled with HCP layers)
     double span = 0.5;          ///< bending: support distance l
     double tool_radius = 0.01;  ///< bending: pin and support radius
     double speed = 0.002;       ///< pin / top plate speed, m/s
     std::uint16_t material = 0; ///< specimen material
     std::uint16_t tool_material = 0;
     stacking packing = stacking::hcp; ///< 3D only
+
+    bool operator==(const specimen_spec&) const = default;
 
     /// Throws `floe::invalid_argument` naming the field, for a size that is not a finite
     /// positive number and for a geometry the test cannot be run on: a specimen under 2
@@ -73,26 +86,28 @@ struct specimen_spec {
     /// span (a distributed load).
     void validate() const {
         floe::detail::require_positive("d", d);
-        floe::detail::require_positive("length", length);
+        floe::detail::require_positive("width", width);
         floe::detail::require_positive("height", height);
         floe::detail::require_positive("thickness", thickness);
         floe::detail::require_positive("tool radius", tool_radius);
         floe::detail::require_non_negative("speed", speed);
         const auto m = [](double v) { return floe::detail::format_value(v) + " m"; };
         const bool bending = kind == test_kind::bending;
-        const char* across = bending ? "beam height" : "specimen width";
-        const char* along = bending ? "beam length" : "specimen height";
-        if (height < 2 * d)
-            throw invalid_argument(std::string(across) + " " + m(height) + " is under 2 particle diameters (d = " +
+        // the section h (bending: height; compression: width) and the long side
+        const double across = bending ? height : width, along = bending ? width : height;
+        const char* across_name = bending ? "beam height" : "specimen width";
+        const char* along_name = bending ? "beam length" : "specimen height";
+        if (across < 2 * d)
+            throw invalid_argument(std::string(across_name) + " " + m(across) + " is under 2 particle diameters (d = " +
                                    m(d) + "): at least " + m(2 * d));
-        if (length < 4 * d)
-            throw invalid_argument(std::string(along) + " " + m(length) + " is under 4 particle diameters (d = " +
+        if (along < 4 * d)
+            throw invalid_argument(std::string(along_name) + " " + m(along) + " is under 4 particle diameters (d = " +
                                    m(d) + "): at least " + m(4 * d));
         if (!bending) return;
         floe::detail::require_positive("span", span);
-        if (span > length - 2 * d + 1e-9 * length) // a tolerance for round-off in length - 2 d
+        if (span > width - 2 * d + 1e-9 * width) // a tolerance for round-off in width - 2 d
             throw invalid_argument("span " + m(span) + " puts the supports less than d = " + m(d) +
-                                   " inside the ends of the " + m(length) + " beam: at most " + m(length - 2 * d));
+                                   " inside the ends of the " + m(width) + " beam: at most " + m(width - 2 * d));
         if (span < 2 * height)
             throw invalid_argument("span " + m(span) + " is under twice the beam height " + m(height) +
                                    ": a bending test needs at least " + m(2 * height));
@@ -104,6 +119,52 @@ struct specimen_spec {
                                    ": at most " + m(span / 4));
     }
 };
+
+/// The paper's specimen for the test `kind` at particle diameter `d` (section 3.1, Fig. 2):
+///  - bending: a beam L = 700 mm long, h = 70 mm high, b = 70 mm thick on supports l = 500 mm
+///    apart; pin and supports of radius 10 mm (the paper models them as disks without giving
+///    their size);
+///  - compression: a block h = 100 mm wide, l = 250 mm high between its plates, b = 100 mm thick.
+/// Both are loaded at 2 mm/s; in 3D the layers are stacked HCP. The materials are left at 0: the
+/// caller adds its materials to the simulation and sets `material` and `tool_material`, and may
+/// change any other field (a faster drive, another span) before `build_specimen` checks the
+/// whole spec.
+[[nodiscard]] constexpr specimen_spec paper_specimen(test_kind kind, double d) noexcept {
+    specimen_spec s; // its defaults are the paper's beam
+    s.kind = kind;
+    s.d = d;
+    if (kind == test_kind::compression) {
+        s.width = 0.1;
+        s.height = 0.25;
+        s.thickness = 0.1;
+    }
+    return s;
+}
+
+/// The paper's time step, s (Table 1).
+inline constexpr double paper_dt = 2e-6;
+
+/// The time step of the paper's tests: the paper's 2e-6 s, or `fraction` of the stable step
+/// `critical` (s) where that is smaller. The paper's step is above the stable limit of the bonded
+/// lattice at d = 2.5 mm (every bond breaks within a few thousand steps with no load) and
+/// marginal at 5 mm (DESIGN section 5). Throws `floe::invalid_argument` unless 0 < fraction <= 1
+/// and critical > 0 (+infinity, a scene with nothing stiff in it, gives the paper's step).
+[[nodiscard]] inline double paper_time_step(double critical, double fraction = 0.5) {
+    if (!(fraction > 0.0 && fraction <= 1.0))
+        throw invalid_argument("the fraction of the stable time step must lie in (0, 1], got " +
+                               floe::detail::format_value(fraction));
+    if (!(critical > 0.0))
+        throw invalid_argument("the stable time step must be positive, got " + floe::detail::format_value(critical));
+    return std::min(paper_dt, fraction * critical);
+}
+
+/// `paper_time_step` at the stable step of the built scene `sim` (`critical_time_step()`, which
+/// looks at its bonds and contacts: call it once the specimen is built and bonded).
+template <class Sim>
+    requires requires(Sim& s) { s.critical_time_step(); }
+[[nodiscard]] double paper_time_step(Sim& sim, double fraction = 0.5) {
+    return paper_time_step(double(sim.critical_time_step()), fraction);
+}
 
 /// The lattice a spec builds and its size, found without building it: what a caller checks
 /// before it commits memory to a scene. `build_specimen` builds exactly this lattice.
@@ -118,7 +179,7 @@ struct specimen_shape {
 [[nodiscard]] inline specimen_shape shape_of(const specimen_spec& spec, int dim) {
     spec.validate();
     const bool bending = spec.kind == test_kind::bending;
-    const double along = bending ? spec.length : spec.height, across = bending ? spec.height : spec.length;
+    const double along = spec.width, across = spec.height; // along the rows, across them
     const double thick = dim == 3 ? spec.thickness : spec.d;
     specimen_shape s;
     // a mistyped size: the order of magnitude is all a caller needs to refuse it
@@ -240,7 +301,7 @@ specimen build_specimen(Sim& sim, const specimen_spec& spec) {
     const double d = spec.d;
     const bool bending = spec.kind == test_kind::bending;
 
-    // lattice: rows along x; bending: L along x, h along y; compression: width along x
+    // lattice: rows along x (width), stacked along y (height)
     const specimen_shape shape = shape_of(spec, D);
     if (shape.per_row == 0)
         throw invalid_argument("the specimen would hold ~" + floe::detail::format_value(shape.particles) +
@@ -297,7 +358,7 @@ specimen build_specimen(Sim& sim, const specimen_spec& spec) {
         if (bending) {
             const bool central = 2 * st.row + 1 == out.rows || 2 * st.row + 1 == out.rows + 1 || 2 * st.row + 1 == out.rows - 1;
             if (!central) continue;
-            const double mid = spec.length / 2;
+            const double mid = spec.width / 2;
             if (std::abs(st.x - mid) < 0.75 * d) out.gauge_near.push_back(id);
             if (std::abs(std::abs(st.x - mid) - spec.span / 2) < 0.75 * d) out.gauge_far.push_back(id);
         } else {
@@ -334,7 +395,7 @@ specimen build_specimen(Sim& sim, const specimen_spec& spec) {
     for (std::size_t layer = 0; layer < out.layers; ++layer) {
         const double z = lay_z[layer];
         if (bending) {
-            const double rt = spec.tool_radius, mid = spec.length / 2;
+            const double rt = spec.tool_radius, mid = spec.width / 2;
             out.loaded.push_back(add(mid, touching(mid, z, +1), z, rt, spec.tool_material, motion::driven, -spec.speed));
             for (double x : {mid - spec.span / 2, mid + spec.span / 2})
                 out.fixed.push_back(add(x, touching(x, z, -1), z, rt, spec.tool_material, motion::fixed, 0.0));
