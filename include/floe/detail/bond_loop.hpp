@@ -25,9 +25,7 @@
 /// division-free screen (`may_break`) in front of its break test.
 #pragma once
 
-#include <floe/bond/break_record.hpp>
-#include <floe/bond/kinematics.hpp>
-#include <floe/concepts/bond_law.hpp>
+#include <floe/concepts/bond_law.hpp> // the law API: bond::kinematics, bond_force, failure, break_mode
 #include <floe/detail/force_sink.hpp>
 #include <floe/detail/pack.hpp>
 #include <floe/store/bond_store.hpp>
