@@ -10,6 +10,7 @@
 #include <doctest/doctest.h>
 
 #include <filesystem>
+#include <random>
 #include <type_traits>
 #include <vector>
 
@@ -296,7 +297,10 @@ TEST_CASE_TEMPLATE("concepts: a law with every optional member steps with the le
     CHECK(sim.particles().torque(Dim::rot_dim - 1)[1] != 0.0);
     const auto e = sim.energy();
     CHECK(e.contact_elastic > 0.0);
-    const auto path = std::filesystem::temp_directory_path() / "floe_full_toy_law.ckpt";
+    // a file of this process alone: ctest runs the 2D and 3D cases side by side
+    const auto path = std::filesystem::temp_directory_path() /
+                      ("floe_full_toy_law_" + std::to_string(Dim::dim) + "d_" +
+                       std::to_string(std::random_device{}()) + ".ckpt");
     floe::io::save_checkpoint(path, sim);
     Sim restored(floe_test::make_dimension<Dim>(), full_toy_law{});
     floe::io::load_checkpoint(path, restored);
