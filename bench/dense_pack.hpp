@@ -50,7 +50,7 @@ template <class Sim>
 std::size_t add_dense_pack(Sim& sim, std::int64_t n, bool walls, double squeeze = 0.005) {
     using S = typename Sim::scalar;
     floe::scene::granular_box_spec spec;
-    spec.per_side = per_side_for<Sim::D>(n);
+    spec.per_side = per_side_for<Sim::dim>(n);
     spec.radius = radius;
     spec.size_ratio = 1.0;
     spec.gap = 0.0;
@@ -58,7 +58,7 @@ std::size_t add_dense_pack(Sim& sim, std::int64_t n, bool walls, double squeeze 
     const std::size_t free = floe::scene::add_granular_box(sim, spec);
     auto& p = sim.particles();
     const auto scale = static_cast<S>(1.0 - squeeze);
-    for (int k = 0; k < Sim::D; ++k)
+    for (int k = 0; k < Sim::dim; ++k)
         for (S& c : p.x(k)) c *= scale;
     sim.refresh();
     return free;
@@ -67,8 +67,8 @@ std::size_t add_dense_pack(Sim& sim, std::int64_t n, bool walls, double squeeze 
 /// The positions of a store as the neighbour lists take them.
 template <class Store>
 [[nodiscard]] auto positions(const Store& p) {
-    std::array<std::span<const typename Store::S>, Store::D> x;
-    for (int k = 0; k < Store::D; ++k) x[k] = p.x(k);
+    std::array<std::span<const typename Store::scalar>, Store::dim> x;
+    for (int k = 0; k < Store::dim; ++k) x[k] = p.x(k);
     return x;
 }
 

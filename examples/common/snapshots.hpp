@@ -195,7 +195,7 @@ template <class Sim>
 std::vector<std::filesystem::path> write_snapshot(const Sim& sim, std::span<const stress_tensor> stress,
                                                   const floe::scene::specimen& spec, const std::filesystem::path& dir,
                                                   const std::string& tag, const std::string& title) {
-    constexpr int D = Sim::D;
+    constexpr int D = Sim::dim;
     const auto& p = sim.particles();
     if (stress.size() != p.size())
         throw std::invalid_argument(fmt::format("{} stress tensors for {} particles", stress.size(), p.size()));

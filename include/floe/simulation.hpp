@@ -44,6 +44,9 @@ namespace floe {
 
 template <class Model>
 class simulation {
+    static constexpr int D = Model::dimension::dim;
+    static constexpr int R = Model::dimension::rot_dim;
+
 public:
     using model_type = Model;
     using dimension = typename Model::dimension;
@@ -57,10 +60,11 @@ public:
     using neighbor_list = typename contact_state::list_type;
     using bond_state = sim::bond_state<dimension, bond_law>;
     using bond_store_type = typename bond_state::store_type;
-    static constexpr int D = dimension::dim;
-    static constexpr int R = dimension::rot_dim;
+    /// Components of a position and of a spin.
+    static constexpr int dim = dimension::dim;
+    static constexpr int rot_dim = dimension::rot_dim;
     /// Numbers of contact history per pair (the law's `history_size`).
-    static constexpr int H = contact_state::H;
+    static constexpr int history_size = contact_state::history_size;
     /// Components of the couple a contact law applies (0: a law without couples).
     static constexpr int couple_dim = contact::has_couples<contact_law> ? R : 0;
     static constexpr bool has_contacts = contact_law::enabled;
@@ -108,12 +112,6 @@ public:
         refresh();
         time_step_.scene_edited();
         return made;
-    }
-    /// A new bond's history along axis n: the law's `initial_history`, or zeros.
-    [[nodiscard]] auto initial_bond_history(const scalar (&n)[D]) const noexcept
-        requires(has_bonds)
-    {
-        return bond_state::initial_history(bond_, n);
     }
     /// Whether overlapping bonded pairs also feel the contact law (default true: the parallel
     /// bond acts beside the contact, as in the paper).
@@ -163,8 +161,6 @@ public:
         clock_.set_dt(time_step_.accept_fraction(store_, fraction, [this] { return critical_time_step(); }));
         return clock_.dt;
     }
-    /// The checks of `set_time_step` again, on the scene as it is now (particles or bonds added).
-    void recheck_time_step() { time_step_.recheck(store_, clock_.dt, [this] { return critical_time_step(); }); }
     /// Throws `floe::unstable_time_step` when dt is above `critical_time_step()`; `what` ends the message.
     void require_stable(double dt, const std::string& what) {
         sim::time_step_policy<scalar>::require_stable(dt, critical_time_step(), what);
@@ -180,7 +176,7 @@ public:
     void sort_particles() {
         const std::size_t n = store_.size();
         if (n < 2) return;
-        sim::spring_carry<scalar, H> springs;
+        sim::spring_carry<scalar, history_size> springs;
         if constexpr (has_contacts) springs.take(store_.ids(), contacts_.list, contacts_.history, n);
         const auto order = sim::morton_order(store_);
         store_.permute(order);
@@ -237,7 +233,8 @@ public:
     void step(std::size_t n = 1) {
         if (!(clock_.dt > 0.0)) throw invalid_argument("time step is not set (call set_time_step first)");
         if (store_.empty()) throw invalid_argument("the scene is empty: add particles before stepping");
-        if (time_step_.recheck_due()) recheck_time_step();
+        if (time_step_.recheck_due()) // particles or bonds added since set_time_step: its checks again
+            time_step_.recheck(store_, clock_.dt, [this] { return critical_time_step(); });
         if constexpr (tracks_energy)
             if (!ledger_.started()) start_ledger();
         if (guard_.every() == 0) return advance(n);
@@ -265,20 +262,8 @@ public:
     [[nodiscard]] std::size_t contact_count() const noexcept { return touching_; }
     /// The contact law's history of the pair in neighbour-list slot k (for hooke and hertz the
     /// tangential spring displacement, m).
-    [[nodiscard]] std::array<scalar, std::size_t(H)> history_at(std::size_t k) const noexcept {
+    [[nodiscard]] std::array<scalar, std::size_t(history_size)> history_at(std::size_t k) const noexcept {
         return contacts_.history_at(k);
-    }
-    /// The first D entries of the pair's history: the spring-dashpot laws' tangential spring, m.
-    [[nodiscard]] vector tangential_displacement(std::size_t k) const noexcept
-        requires(H >= D)
-    {
-        return contacts_.tangential(k);
-    }
-    /// The kinematics of pair (i, j) with normal n and overlap delta as if at rest (dt = 0).
-    [[nodiscard]] contact::kinematics<scalar, D, R> resting_kinematics(std::size_t i, std::size_t j, scalar delta,
-                                                                      const contact::pair_props<scalar>& pr,
-                                                                      const vector& n) const noexcept {
-        return contact_state::resting_kinematics(store_, i, j, delta, pr, n);
     }
     /// Elastic energy stored in the contacts, J: the normal springs plus the law's history springs.
     [[nodiscard]] double contact_energy() const

@@ -145,7 +145,7 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> force_velocity(const Sim& sim, std::
 template <class Sim>
 std::vector<pair_force> brute_force(const Sim& sim) {
     using S = typename Sim::scalar;
-    constexpr int D = Sim::D;
+    constexpr int D = Sim::dim;
     const auto& p = sim.particles();
     const auto& bs = sim.bonds();
     std::vector<pair_force> out;
@@ -188,7 +188,10 @@ std::vector<pair_force> brute_force(const Sim& sim) {
             const double vn = vrel.dot(n);
             const Eigen::Vector3d vt = vrel - vn * n;
             const double fn = cf.f_elastic - cf.gamma_n * vn;
-            const Eigen::Vector3d spring = -double(cf.k_t) * to3(sim.tangential_displacement(slot));
+            const auto hist = sim.history_at(slot); // hertz: the tangential spring, m
+            Eigen::Vector3d xi_t = Eigen::Vector3d::Zero();
+            for (int c = 0; c < D; ++c) xi_t[c] = double(hist[std::size_t(c)]);
+            const Eigen::Vector3d spring = -double(cf.k_t) * xi_t;
             const double cap = mu * std::max(fn, 0.0);
             const bool sliding = spring.norm() >= cap * (1.0 - 1e-10);
             const Eigen::Vector3d ft = sliding ? spring : Eigen::Vector3d(spring - cf.gamma_t * vt);

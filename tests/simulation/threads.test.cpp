@@ -20,7 +20,7 @@ template <class Sim>
 std::vector<double> state_of(const Sim& sim) {
     std::vector<double> out;
     const auto& p = sim.particles();
-    for (int k = 0; k < Sim::D; ++k) {
+    for (int k = 0; k < Sim::dim; ++k) {
         for (auto x : p.x(k)) out.push_back(double(x));
         for (auto v : p.v(k)) out.push_back(double(v));
         for (auto f : p.f(k)) out.push_back(double(f));
@@ -31,7 +31,7 @@ std::vector<double> state_of(const Sim& sim) {
     }
     if constexpr (Sim::has_bonds) {
         for (auto f : floe_test::bond_history(sim.bonds(), floe_test::bond_field::normal)) out.push_back(double(f));
-        for (int k = 0; k < floe::bond::shear_dim<Sim::D>; ++k)
+        for (int k = 0; k < floe::bond::shear_dim<Sim::dim>; ++k)
             for (auto f : floe_test::bond_history(sim.bonds(), floe_test::bond_field::shear, k)) out.push_back(double(f));
     }
     return out;

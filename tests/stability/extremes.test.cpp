@@ -247,7 +247,7 @@ template <class Sim>
 bool all_finite(const Sim& sim) {
     const auto& p = sim.particles();
     for (std::size_t i = 0; i < p.size(); ++i) {
-        for (int k = 0; k < Sim::D; ++k)
+        for (int k = 0; k < Sim::dim; ++k)
             if (!std::isfinite(double(p.x(k)[i])) || !std::isfinite(double(p.v(k)[i]))) return false;
         if (!std::isfinite(double(p.omega(0)[i]))) return false;
     }

@@ -255,7 +255,7 @@ static_assert(!makes_model<disk2d<double>, hertz, no_bond, no_before_force>);
 // A simulation of each instantiates (members are instantiated on use).
 static_assert(floe::simulation<ice2d>::has_contacts && !floe::simulation<ice2d>::has_bonds);
 static_assert(!floe::simulation<floe::model<sphere3d<double>, no_contact, no_bond>>::has_contacts);
-static_assert(floe::simulation<ice3f>::D == 3);
+static_assert(floe::simulation<ice3f>::dim == 3);
 
 } // namespace
 

@@ -58,8 +58,8 @@ template <class Dim>
 /// The positions of a store as the neighbour lists take them.
 template <class Store>
 [[nodiscard]] auto positions(const Store& p) {
-    std::array<std::span<const typename Store::S>, Store::D> x;
-    for (int k = 0; k < Store::D; ++k) x[k] = p.x(k);
+    std::array<std::span<const typename Store::scalar>, Store::dim> x;
+    for (int k = 0; k < Store::dim; ++k) x[k] = p.x(k);
     return x;
 }
 

@@ -63,24 +63,39 @@ template <class P>
     return vn - P(S(0.5)) * dt * (dv2 - vn * vn) * inv_len * (P(S(1)) + vn * dt * inv_len);
 }
 
-/// The two bonds of one lane pair of a chunk's loop: b = c0 + e and b + 1 (the last odd bond of
-/// a chunk runs in both lanes; lane 1 is then dropped), their particles, which are intact, and
-/// `own(a)`: the pair's entries of a per-bond array.
-template <class P>
+/// The two bonds of one lane pair of a chunk's loop: b = c0 + e and b + 1, their particles,
+/// which are intact, and `own(a)`: the pair's entries of a per-bond array. `Two` is false only
+/// for the last odd bond of a chunk, which then runs in both lanes (lane 1 is dropped); as a
+/// template argument it leaves the common pair branch-free loads, which the compiler drops
+/// where the law does not read them.
+template <class P, bool Two>
 struct bond_lanes {
+    static constexpr bool two = Two;
     std::size_t b, i0, j0, i1, j1;
-    bool two, on0, on1;
-    bond_lanes(std::size_t c0, std::size_t e, std::size_t m, const std::uint8_t* alive, const std::uint32_t* bi,
+    bool on0, on1;
+    bond_lanes(std::size_t c0, std::size_t e, const std::uint8_t* alive, const std::uint32_t* bi,
                const std::uint32_t* bj) noexcept
-        : b(c0 + e), two(e + 1 < m) {
-        const std::size_t b1 = two ? b + 1 : b;
+        : b(c0 + e) {
+        const std::size_t b1 = Two ? b + 1 : b;
         i0 = bi[b], j0 = bj[b], i1 = bi[b1], j1 = bj[b1];
         on0 = alive[b] != 0;
-        on1 = two && alive[b + 1] != 0;
+        on1 = Two && alive[b1] != 0;
     }
     [[nodiscard]] bool idle() const noexcept { return !on0 && !on1; }
-    [[nodiscard]] P own(const typename P::scalar* a) const noexcept { return two ? P::load(a + b) : P(a[b]); }
+    [[nodiscard]] P own(const typename P::scalar* a) const noexcept {
+        if constexpr (Two) return P::load(a + b);
+        else return P(a[b]);
+    }
 };
+
+/// Runs `body(e, std::bool_constant<two>)` for the lane pairs e = 0, 2, ... of a chunk of m
+/// bonds: two = true for whole pairs, false for a last odd bond.
+template <class Body>
+FLOE_LANE_INLINE void for_lane_pairs(std::size_t m, Body&& body) {
+    std::size_t e = 0;
+    for (; e + 1 < m; e += 2) body(e, std::true_type{});
+    if (e < m) body(e, std::false_type{});
+}
 
 /// The law's screen where it has one, else every lane may break.
 template <class Law, class V, int D>
@@ -147,9 +162,9 @@ void bond_forces_lanes(particle_store<Dim>& p, bond_store_of<Dim, Law>& bs, cons
     previous_history<S, H, Sink::tracks_energy> before; // the energy ledger's break_at_midpoint
 
     // the law's break test on the risky lanes, then the forces on the particles
-    const auto finish = [&](const bond_lanes<P>& lanes, std::size_t e, const P (&n)[D], const P* c, const P* h,
+    const auto finish = [&](const auto& lanes, std::size_t e, const P (&n)[D], const P* c, const P* h,
                             const bond::kinematics<P, D, R>& kin) {
-        const auto [b, i0, j0, i1, j1, two, on0, on1] = lanes;
+        const auto [b, i0, j0, i1, j1, on0, on1] = lanes;
         bool apply[2] = {on0, on1};
         const M risky = may_break(law, n, c, h) & M::from(on0, on1);
         if (risky.any()) [[unlikely]] {
@@ -220,10 +235,10 @@ void bond_forces_lanes(particle_store<Dim>& p, bond_store_of<Dim, Law>& bs, cons
             inv_dist.store(inv_len_ + e);
         }
         // pass 2: kinematics, the law's turn and increment (and in 2D the rest)
-        for (std::size_t e = 0; e < m; e += 2) {
-            const bond_lanes<P> lanes(c0, e, m, alive, bi, bj);
-            if (lanes.idle()) continue;
-            const auto [b, i0, j0, i1, j1, two, on0, on1] = lanes;
+        for_lane_pairs(m, [&](std::size_t e, auto two) {
+            const bond_lanes<P, decltype(two)::value> lanes(c0, e, alive, bi, bj);
+            if (lanes.idle()) return;
+            const auto [b, i0, j0, i1, j1, on0, on1] = lanes;
             const auto own = [&](const S* a) { return lanes.own(a); };
             bond::kinematics<P, D, R> kin;
             auto& n = kin.n;
@@ -266,12 +281,12 @@ void bond_forces_lanes(particle_store<Dim>& p, bond_store_of<Dim, Law>& bs, cons
                 }
             }
             if constexpr (fused) finish(lanes, e, n, c, h, kin);
-        }
+        });
         // pass 3 (3D): the break test and the forces, from the history just stored
         if constexpr (!fused) {
-            for (std::size_t e = 0; e < m; e += 2) {
-                const bond_lanes<P> lanes(c0, e, m, alive, bi, bj);
-                if (lanes.idle()) continue;
+            for_lane_pairs(m, [&](std::size_t e, auto two) {
+                const bond_lanes<P, decltype(two)::value> lanes(c0, e, alive, bi, bj);
+                if (lanes.idle()) return;
                 bond::kinematics<P, D, R> kin;
                 for (int q = 0; q < D; ++q) kin.n[q] = P::load(n_[q] + e);
                 kin.dt = pdt;
@@ -279,7 +294,7 @@ void bond_forces_lanes(particle_store<Dim>& p, bond_store_of<Dim, Law>& bs, cons
                 for (int k = 0; k < C; ++k) c[k] = lanes.own(con[k]);
                 for (int k = 0; k < H; ++k) h[k] = lanes.own(his[k]);
                 finish(lanes, e, kin.n, c, h, kin);
-            }
+            });
         }
     }
     (void)T;

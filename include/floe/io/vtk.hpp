@@ -146,7 +146,7 @@ void points(std::string& out, const Sim& sim) {
     const auto& p = sim.particles();
     std::vector<double> x(3 * p.size(), 0.0);
     for (std::size_t i = 0; i < p.size(); ++i)
-        for (int c = 0; c < Sim::D; ++c) x[3 * i + std::size_t(c)] = double(p.x(c)[i]);
+        for (int c = 0; c < Sim::dim; ++c) x[3 * i + std::size_t(c)] = double(p.x(c)[i]);
     out += "      <Points>\n";
     data_array(out, "Points", 3, x, "        ");
     out += "      </Points>\n";
@@ -188,11 +188,11 @@ template <class Sim>
     for (std::size_t i = 0; i < n; ++i) {
         id[i] = p.ids()[i];
         radius[i] = double(p.radius()[i]);
-        for (int c = 0; c < Sim::D; ++c) {
+        for (int c = 0; c < Sim::dim; ++c) {
             velocity[3 * i + std::size_t(c)] = double(p.v(c)[i]);
             force[3 * i + std::size_t(c)] = double(p.f(c)[i]);
         }
-        if constexpr (Sim::D == 2) {
+        if constexpr (Sim::dim == 2) {
             spin[3 * i + 2] = double(p.omega(0)[i]);
         } else {
             for (int c = 0; c < 3; ++c) spin[3 * i + std::size_t(c)] = double(p.omega(c)[i]);
@@ -243,17 +243,17 @@ template <class Sim>
         if (!bs.alive()[b]) continue;
         // the law's loads and break test along the current axis
         const typename Sim::vector d = p.position(j) - p.position(i);
-        S n[Sim::D];
-        for (int c = 0; c < Sim::D; ++c) n[c] = d[c] / d.norm();
+        S n[Sim::dim];
+        for (int c = 0; c < Sim::dim; ++c) n[c] = d[c] / d.norm();
         const auto c = bs.constants_of(b);
         const auto h = bs.history_of(b);
-        const bond::kinematics<S, Sim::D, Sim::R> k{};
+        const bond::kinematics<S, Sim::dim, Sim::rot_dim> k{};
         const auto f = sim.bond().force(k, c.data(), h.data());
         double shear2 = 0.0;
-        for (int q = 0; q < bond::shear_dim<Sim::D>; ++q) shear2 += double(f.shear[q]) * double(f.shear[q]);
+        for (int q = 0; q < bond::shear_dim<Sim::dim>; ++q) shear2 += double(f.shear[q]) * double(f.shear[q]);
         double along = 0.0, all2 = 0.0; // the bending part of the moment: across the current axis
-        for (int q = 0; q < Sim::R; ++q) all2 += double(f.moment[q]) * double(f.moment[q]);
-        if constexpr (Sim::D == 3)
+        for (int q = 0; q < Sim::rot_dim; ++q) all2 += double(f.moment[q]) * double(f.moment[q]);
+        if constexpr (Sim::dim == 3)
             for (int q = 0; q < 3; ++q) along += double(f.moment[q]) * double(n[q]);
         normal[b] = double(f.normal);
         shear[b] = std::sqrt(shear2);

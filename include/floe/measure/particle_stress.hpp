@@ -75,32 +75,30 @@ inline void add_dyad(stress_tensor& t, const V& r, const V& f) noexcept {
 /// The velocities and spins the last force evaluation of `sim` saw (see the file comment).
 template <class Sim>
 struct force_velocities {
-    using S = typename Sim::scalar;
-    static constexpr int D = Sim::D;
-    static constexpr int R = Sim::dimension::rot_dim;
-    std::array<std::vector<S>, D> v;
-    std::array<std::vector<S>, R> w;
+    using scalar = typename Sim::scalar;
+    std::array<std::vector<scalar>, Sim::dim> velocities; ///< per component, per particle
+    std::array<std::vector<scalar>, Sim::rot_dim> spins;  ///< per component, per particle
 
     explicit force_velocities(const Sim& sim) {
         const auto& p = sim.particles();
         const bool half_step =
             std::is_same_v<typename Sim::integrator, integrate::velocity_verlet> && sim.step_count() > 0;
-        // the kick of velocity_verlet::after_force: v += (S(0.5) * S(dt)) F / m
-        const S h = half_step ? S(0.5) * static_cast<S>(sim.time_step()) : S(0);
+        // the kick of velocity_verlet::after_force: v += (dt / 2) F / m
+        const scalar h = half_step ? scalar(0.5) * static_cast<scalar>(sim.time_step()) : scalar(0);
         const auto im = p.inv_mass();
         const auto ii = p.inv_inertia();
-        for (int c = 0; c < D; ++c) {
-            v[std::size_t(c)].assign(p.v(c).begin(), p.v(c).end());
-            for (std::size_t i = 0; i < p.size(); ++i) v[std::size_t(c)][i] -= h * p.f(c)[i] * im[i];
+        for (int c = 0; c < Sim::dim; ++c) {
+            velocities[std::size_t(c)].assign(p.v(c).begin(), p.v(c).end());
+            for (std::size_t i = 0; i < p.size(); ++i) velocities[std::size_t(c)][i] -= h * p.f(c)[i] * im[i];
         }
-        for (int c = 0; c < R; ++c) {
-            w[std::size_t(c)].assign(p.omega(c).begin(), p.omega(c).end());
-            for (std::size_t i = 0; i < p.size(); ++i) w[std::size_t(c)][i] -= h * p.torque(c)[i] * ii[i];
+        for (int c = 0; c < Sim::rot_dim; ++c) {
+            spins[std::size_t(c)].assign(p.omega(c).begin(), p.omega(c).end());
+            for (std::size_t i = 0; i < p.size(); ++i) spins[std::size_t(c)][i] -= h * p.torque(c)[i] * ii[i];
         }
     }
     [[nodiscard]] typename Sim::vector velocity(std::size_t i) const noexcept {
         typename Sim::vector out;
-        for (int c = 0; c < D; ++c) out[c] = v[std::size_t(c)][i];
+        for (int c = 0; c < Sim::dim; ++c) out[c] = velocities[std::size_t(c)][i];
         return out;
     }
 };
@@ -110,7 +108,7 @@ template <class Sim, class Add>
 void contact_terms(const Sim& sim, Add&& add) {
     using S = typename Sim::scalar;
     using V = typename Sim::vector;
-    constexpr int D = Sim::D;
+    constexpr int D = Sim::dim;
     const auto& p = sim.particles();
     const auto& nl = sim.neighbors();
     const auto off = nl.offsets();
@@ -136,7 +134,7 @@ void contact_terms(const Sim& sim, Add&& add) {
     const auto mat = p.material_index();
     const auto& mats = p.materials();
     const auto& law = sim.contact();
-    constexpr int R = Sim::R;
+    constexpr int R = Sim::rot_dim;
     for (std::size_t i = 0; i < rows; ++i)
         for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
             const std::size_t j = nb[k];
@@ -152,23 +150,23 @@ void contact_terms(const Sim& sim, Add&& add) {
                                                floe::detail::effective_mass(im[i], im[j], mass[i], mass[j]),
                                                mod.e_eff, mod.g_eff};
             // the kinematics the step saw, and the law's force on its stored state (dt = 0)
-            auto kin = sim.resting_kinematics(i, j, delta, props, n);
+            auto kin = Sim::contact_state::resting_kinematics(sim.particles(), i, j, delta, props, n);
             V vrel = vel.velocity(j) - vel.velocity(i);
             if constexpr (D == 2) {
-                const S u = kin.a_i * vel.w[0][i] + kin.a_j * vel.w[0][j];
+                const S u = kin.a_i * vel.spins[0][i] + kin.a_j * vel.spins[0][j];
                 vrel[0] += u * n[1];
                 vrel[1] -= u * n[0];
             } else {
                 S u[3];
                 for (int c = 0; c < 3; ++c)
-                    u[c] = kin.a_i * vel.w[std::size_t(c)][i] + kin.a_j * vel.w[std::size_t(c)][j];
+                    u[c] = kin.a_i * vel.spins[std::size_t(c)][i] + kin.a_j * vel.spins[std::size_t(c)][j];
                 vrel[0] -= u[1] * n[2] - u[2] * n[1];
                 vrel[1] -= u[2] * n[0] - u[0] * n[2];
                 vrel[2] -= u[0] * n[1] - u[1] * n[0];
             }
             kin.v_n = vrel.dot(n);
             for (int c = 0; c < D; ++c) kin.v_t[c] = vrel[c] - kin.v_n * n[c];
-            for (int c = 0; c < R; ++c) kin.w_rel[c] = vel.w[std::size_t(c)][j] - vel.w[std::size_t(c)][i];
+            for (int c = 0; c < R; ++c) kin.w_rel[c] = vel.spins[std::size_t(c)][j] - vel.spins[std::size_t(c)][i];
             auto h = sim.history_at(k);
             const auto f = law.force(kin, h.data());
 
@@ -197,9 +195,9 @@ void bond_terms(const Sim& sim, Add&& add) {
         const S s = dist / (rad[i] + rad[j]);
         const auto c = bs.constants_of(b);
         const auto h = bs.history_of(b);
-        const auto f = sim.bond().force(bond::kinematics<S, Sim::D, Sim::R>{}, c.data(), h.data());
+        const auto f = sim.bond().force(bond::kinematics<S, Sim::dim, Sim::rot_dim>{}, c.data(), h.data());
         V fj = -f.normal * n;
-        if constexpr (Sim::D == 2) {
+        if constexpr (Sim::dim == 2) {
             fj += f.shear[0] * V(-n[1], n[0]);
         } else {
             for (int q = 0; q < 3; ++q) fj[q] += f.shear[q];
@@ -224,7 +222,7 @@ template <class Sim>
     for (std::size_t i = 0; i < p.size(); ++i) {
         const double r = rad[i];
         double volume = 4.0 / 3.0 * pi<double> * r * r * r;
-        if constexpr (Sim::D == 2) volume = pi<double> * r * r * double(p.dimension().thickness);
+        if constexpr (Sim::dim == 2) volume = pi<double> * r * r * double(p.dimension().thickness);
         for (double& c : out[i]) c /= volume;
     }
     return out;

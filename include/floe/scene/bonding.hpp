@@ -34,7 +34,7 @@ template <class Sim>
     requires(Sim::has_bonds)
 std::size_t bond_touching(Sim& sim, typename Sim::scalar tolerance = typename Sim::scalar(1e-6)) {
     using scalar = typename Sim::scalar;
-    constexpr int D = Sim::D;
+    constexpr int D = Sim::dim;
     detail::require_non_negative("bond tolerance", tolerance);
     const auto& p = sim.particles();
     if (p.empty()) return 0;

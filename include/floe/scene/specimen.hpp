@@ -425,13 +425,13 @@ std::size_t bond_specimen(Sim& sim, const specimen& sp, double tolerance = 1e-6)
     const particle_id lo = sp.first_specimen;
     std::size_t made = 0;
     // the specimen is the contiguous id range [lo, hi): a neighbour search over it alone
-    std::array<std::span<const S>, Sim::D> x;
-    for (int k = 0; k < Sim::D; ++k) x[k] = p.x(k).subspan(p.index_of(lo), sp.specimen_particles);
+    std::array<std::span<const S>, Sim::dim> x;
+    for (int k = 0; k < Sim::dim; ++k) x[k] = p.x(k).subspan(p.index_of(lo), sp.specimen_particles);
     double extent = 0.0;
-    for (int k = 0; k < Sim::D; ++k)
+    for (int k = 0; k < Sim::dim; ++k)
         for (const S v : x[k]) extent = std::max(extent, std::abs(double(v)));
     tolerance = std::max(tolerance, floe::detail::roundoff_tolerance<S>(extent, sp.spec.d));
-    neighbor::verlet_list<S, Sim::D> nl(S(2 * tolerance) * S(sp.spec.d));
+    neighbor::verlet_list<S, Sim::dim> nl(S(2 * tolerance) * S(sp.spec.d));
     nl.build(x, p.radius().subspan(p.index_of(lo), sp.specimen_particles));
     const auto off = nl.offsets();
     const auto nb = nl.partners();

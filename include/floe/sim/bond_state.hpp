@@ -32,10 +32,13 @@ namespace floe::sim {
 /// The bonds of bond law `Law` and the break log (see the file comment).
 template <class Dim, class Law>
 struct bond_state {
+private:
+    static constexpr int D = Dim::dim;
+
+public:
     using scalar = typename Dim::scalar;
     using vector = typename Dim::vector;
     using store_type = bond_store_of<Dim, Law>;
-    static constexpr int D = Dim::dim;
 
     store_type store;                       ///< the bonds, intact and broken
     std::vector<bond::break_record> breaks; ///< every break so far, in order

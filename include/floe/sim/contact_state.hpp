@@ -32,15 +32,19 @@ namespace floe::sim {
 /// Indices are the store's; spans from `list` go stale when it is rebuilt.
 template <class Dim, class Law>
 struct contact_state {
+private:
+    static constexpr int D = Dim::dim;
+    static constexpr int R = Dim::rot_dim;
+    static constexpr int H = contact::history_size_of<Law, D, R>;
+
+public:
     using scalar = typename Dim::scalar;
     using vector = typename Dim::vector;
     using store_type = particle_store<Dim>;
     using list_type = neighbor::verlet_list<scalar, Dim::dim>;
     using history_type = detail::contact_history<Dim, Law>;
-    static constexpr int D = Dim::dim;
-    static constexpr int R = Dim::rot_dim;
     /// Numbers of history per pair.
-    static constexpr int H = contact::history_size_of<Law, D, R>;
+    static constexpr int history_size = H;
 
     list_type list;                          ///< candidate pairs, CSR, i < j
     std::vector<pair_moduli<scalar>> moduli; ///< of material pair (a, b) at a * materials + b

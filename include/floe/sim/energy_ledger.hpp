@@ -30,11 +30,12 @@ namespace floe::sim {
 /// components of the couple the contact law applies (0 for a law without couples).
 template <class Dim, int C = 0>
 class energy_ledger {
+    static constexpr int D = Dim::dim;
+    static constexpr int R = Dim::rot_dim;
+
 public:
     using scalar = typename Dim::scalar;
     using vector = typename Dim::vector;
-    static constexpr int D = Dim::dim;
-    static constexpr int R = Dim::rot_dim;
     /// The contact loops' per-slot memory.
     using memory_type = detail::contact_memory<scalar, D, C>;
 

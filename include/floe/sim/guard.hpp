@@ -50,12 +50,12 @@ public:
         for (std::size_t i = 0; i < p.size(); ++i) {
             double v2 = 0.0, w2 = 0.0;
             bool finite = true;
-            for (int k = 0; k < Store::D; ++k) {
+            for (int k = 0; k < Store::dim; ++k) {
                 const double x = p.x(k)[i], v = p.v(k)[i];
                 finite = finite && std::isfinite(x) && std::isfinite(v);
                 v2 += v * v;
             }
-            for (int k = 0; k < Store::R; ++k) {
+            for (int k = 0; k < Store::rot_dim; ++k) {
                 const double w = p.omega(k)[i];
                 finite = finite && std::isfinite(w);
                 w2 += w * w;

@@ -128,10 +128,11 @@ private:
 /// dimension policy.
 template <class Dim>
 class thread_scheduler {
-public:
-    using scalar = typename Dim::scalar;
     static constexpr int D = Dim::dim;
     static constexpr int R = Dim::rot_dim;
+
+public:
+    using scalar = typename Dim::scalar;
     /// With `set_threads(0)`: each thread gets at least this many items (particles + bonds +
     /// listed pairs). Measured on the 2D bending beam (docs/performance-notes.md): two threads
     /// lose at d = 10 mm (about 3,800 items) and win at d = 5 mm (about 15,000).

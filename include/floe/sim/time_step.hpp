@@ -111,7 +111,7 @@ public:
             if (!alive[b]) continue;
             const std::size_t i = bi[b], j = bj[b];
             const auto c = bonds.constants_of(b);
-            const auto k = law.template stiffness<Store::D>(c.data());
+            const auto k = law.template stiffness<Store::dim>(c.data());
             rows_.add_normal(i, j, k.normal, im[i], im[j]);
             rows_.add_tangential(i, j, k.tangential, im[i], im[j], rad[i], rad[j], ii[i], ii[j]);
             rows_.add_rotational(i, j, k.rotational, ii[i], ii[j]);
@@ -187,7 +187,7 @@ public:
             return double(std::nextafter(a, std::numeric_limits<S>::infinity()) - a);
         };
         S far = 0;
-        for (int k = 0; k < Store::D; ++k)
+        for (int k = 0; k < Store::dim; ++k)
             for (S x : p.x(k)) far = std::max(far, std::abs(x));
         const double r_min = double(p.min_radius());
         if (spacing(far) > 1e-3 * r_min)
@@ -201,12 +201,12 @@ public:
         double fastest = 0.0;
         for (std::size_t i = 0; i < p.size(); ++i)
             if (motions[i] == motion::driven)
-                for (int k = 0; k < Store::D; ++k) fastest = std::max(fastest, std::abs(double(p.v(k)[i])) * dt);
+                for (int k = 0; k < Store::dim; ++k) fastest = std::max(fastest, std::abs(double(p.v(k)[i])) * dt);
         for (std::size_t i = 0; i < p.size(); ++i) {
             if (motions[i] != motion::driven) continue;
             // the guard's limit: a drive that moves a particle more than half its radius a step
             double v2 = 0.0;
-            for (int k = 0; k < Store::D; ++k) v2 += double(p.v(k)[i]) * double(p.v(k)[i]);
+            for (int k = 0; k < Store::dim; ++k) v2 += double(p.v(k)[i]) * double(p.v(k)[i]);
             const double r = double(p.radius()[i]);
             if (std::sqrt(v2) * dt > 0.5 * r)
                 throw invalid_argument("driven particle " + std::to_string(p.ids()[i]) + " moves " +
@@ -214,7 +214,7 @@ public:
                                        detail::format_value(std::sqrt(v2)) + " m/s at a time step of " +
                                        detail::format_value(dt) + " s); the step's guard allows half a radius: " +
                                        "at most " + detail::format_value(0.5 * r / dt) + " m/s at this step");
-            for (int k = 0; k < Store::D; ++k) {
+            for (int k = 0; k < Store::dim; ++k) {
                 const double step = std::abs(double(p.v(k)[i])) * dt;
                 const double gap = spacing(p.x(k)[i]);
                 if (step > 1e-3 * fastest && step < 100.0 * gap)

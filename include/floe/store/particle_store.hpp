@@ -34,11 +34,11 @@ namespace floe {
 /// What a new particle is made of and how it starts.
 template <class Dim>
 struct particle_spec {
-    using S = typename Dim::scalar;
+    using scalar = typename Dim::scalar;
     typename Dim::vector position = Dim::vector::Zero();
     typename Dim::vector velocity = Dim::vector::Zero();
     typename Dim::angular angular_velocity = Dim::angular::Zero();
-    S radius = S(0);                 ///< r, m
+    scalar radius = scalar(0);       ///< r, m
     std::uint16_t material = 0;      ///< index into the store's material table
     floe::motion motion = floe::motion::free;
 };
@@ -48,13 +48,20 @@ using particle_id = std::uint32_t;
 
 template <class Dim>
 class particle_store {
-public:
     using S = typename Dim::scalar;
-    using vector = typename Dim::vector;
-    using angular = typename Dim::angular;
     static constexpr int D = Dim::dim;
     static constexpr int R = Dim::rot_dim;
     static constexpr int Q = Dim::orient_dim;
+
+public:
+    using dimension_type = Dim;
+    using scalar = S;
+    using vector = typename Dim::vector;
+    using angular = typename Dim::angular;
+    /// Components of a position, of a spin and of an orientation.
+    static constexpr int dim = D;
+    static constexpr int rot_dim = R;
+    static constexpr int orient_dim = Q;
 
     explicit particle_store(Dim dim) : dim_(dim) {}
 

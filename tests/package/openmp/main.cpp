@@ -31,7 +31,7 @@ std::vector<double> run(unsigned threads, unsigned& used) {
     sim.step(2000);
     std::vector<double> out;
     const auto& p = sim.particles();
-    for (int k = 0; k < sim_type::D; ++k) {
+    for (int k = 0; k < sim_type::dim; ++k) {
         for (auto x : p.x(k)) out.push_back(double(x));
         for (auto v : p.v(k)) out.push_back(double(v));
     }
