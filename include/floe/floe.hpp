@@ -18,6 +18,8 @@
 #include <floe/contact/hooke.hpp>
 #include <floe/contact/linear_rolling.hpp>
 #include <floe/contact/no_contact.hpp>
+#include <floe/field/walls.hpp>
+#include <floe/field/water.hpp>
 #include <floe/integrate/symplectic_euler.hpp>
 #include <floe/integrate/velocity_verlet.hpp>
 

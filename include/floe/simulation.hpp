@@ -4,7 +4,7 @@
 ///
 ///   before_force (integrator: kick, drift)
 ///   neighbour list update (only when a particle moved more than skin/2)
-///   zero forces -> contacts -> bonds -> external forces (gravity on free particles)
+///   zero forces -> contacts -> bonds -> gravity on free particles -> the model's fields
 ///   after_force (integrator: kick)
 ///
 /// A policy that is switched off (`no_contact`, `no_bond`) is compiled out with `if constexpr`.
@@ -25,6 +25,7 @@
 #include <floe/sim/clock.hpp>
 #include <floe/sim/contact_state.hpp>
 #include <floe/sim/energy_ledger.hpp>
+#include <floe/sim/fields.hpp>
 #include <floe/sim/gravity.hpp>
 #include <floe/sim/guard.hpp>
 #include <floe/sim/local_damping.hpp>
@@ -60,6 +61,7 @@ public:
     using neighbor_list = typename contact_state::list_type;
     using bond_state = sim::bond_state<dimension, bond_law>;
     using bond_store_type = typename bond_state::store_type;
+    using field_set = sim::field_set<dimension, contact_law, typename Model::fields>;
     /// Components of a position and of a spin.
     static constexpr int dim = dimension::dim;
     static constexpr int rot_dim = dimension::rot_dim;
@@ -69,6 +71,7 @@ public:
     static constexpr int couple_dim = contact::has_couples<contact_law> ? R : 0;
     static constexpr bool has_contacts = contact_law::enabled;
     static constexpr bool has_bonds = bond_law::enabled;
+    static constexpr bool has_fields = !field_set::empty;
     /// Whether the model keeps the energy ledger (`floe::track_energy`).
     static constexpr bool tracks_energy = Model::energy_tracking::enabled;
 
@@ -180,6 +183,7 @@ public:
         if constexpr (has_contacts) springs.take(store_.ids(), contacts_.list, contacts_.history, n);
         const auto order = sim::morton_order(store_);
         store_.permute(order);
+        if constexpr (has_fields) fields_.permute(order);
         if constexpr (has_bonds) bonds_.store.renumber(sim::inverse_order(order), bond::swap_parity_of<bond_law, D>);
         scheduler_.forget_orders();
         contacts_.list.invalidate();
@@ -257,6 +261,15 @@ public:
     [[nodiscard]] const store_type& particles() const noexcept { return store_; }
     [[nodiscard]] const contact_law& contact() const noexcept { return contact_; }
     [[nodiscard]] const bond_law& bond() const noexcept { return bond_; }
+    /// The model's field of type F (concepts/field.hpp): set it up through this reference.
+    template <class F>
+    [[nodiscard]] F& field() noexcept {
+        return fields_.template get<F>();
+    }
+    template <class F>
+    [[nodiscard]] const F& field() const noexcept {
+        return fields_.template get<F>();
+    }
     [[nodiscard]] const neighbor_list& neighbors() const noexcept { return contacts_.list; }
     /// Number of touching pairs at the last force evaluation.
     [[nodiscard]] std::size_t contact_count() const noexcept { return touching_; }
@@ -281,6 +294,7 @@ public:
         ar(store_)(contact_)(bond_)(c.list)(c.moduli)(c.history)(bonds_.store)(bonds_.breaks)(c.skip);
         ar(c.between_bonded)(gravity_)(c.skin)(c.skin_set)(forces_valid_)(clock_);
         ar(touching_)(guard_)(damping_)(time_step_)(ledger_);
+        if constexpr (has_fields) ar(fields_);
         if constexpr (Archive::loading) {
             const std::size_t n = store_.size(), pairs = c.list.pair_count();
             bool ok = c.fits(store_.materials().size()) && (!tracks_energy || ledger_.fits(pairs));
@@ -310,6 +324,7 @@ private:
 
     void compute_forces(scalar h) {
         store_.clear_forces();
+        if constexpr (has_fields) fields_.prepare(store_, evaluation_time(h));
         if constexpr (tracks_energy) ledger_.use_threads(1);
         if constexpr (has_contacts) {
             prepare_neighbors();
@@ -331,12 +346,18 @@ private:
         }
         gravity_.apply(store_);
         finish_forces(0, store_.size(), h, tracks_energy ? &ledger_.part(0) : nullptr);
+        if constexpr (has_fields) fields_.commit(store_);
         if constexpr (tracks_energy) ledger_.account(double(h));
         forces_valid_ = true;
     }
-    /// After the forces of [lo, hi) are summed: local damping, and (ledger on, `part` given)
-    /// the power of the driven particles and the local damping's dissipation over h.
-    void finish_forces(std::size_t lo, std::size_t hi, scalar h, typename ledger_type::tally* part) noexcept {
+    /// After the forces of [lo, hi) are summed: the fields, local damping, and (ledger on,
+    /// `part` given) the power of the driven particles and the local damping's dissipation over h.
+    void finish_forces(std::size_t lo, std::size_t hi, scalar h, typename ledger_type::tally* part) {
+        if constexpr (has_fields) {
+            typename field_set::context ctx{store_, contact_, lo, hi, h, evaluation_time(h), gravity_.value(),
+                                            part ? &part->field : nullptr};
+            fields_.apply(ctx);
+        }
         if (damping_.on()) {
             const double lost = damping_.apply<tracks_energy>(store_, lo, hi);
             if (part) part->local += lost * double(h);
@@ -359,11 +380,17 @@ private:
         }
     }
 
+    /// Time of the positions a force evaluation ending a step of h sees (h = 0: the first), s.
+    [[nodiscard]] double evaluation_time(scalar h) const noexcept {
+        return h > scalar(0) ? clock_.at(clock_.steps + 1) : clock_.time;
+    }
+
     /// The stored energies of the current state into e.
     void stored_energy(energy_balance& e) const {
         ledger_type::template motion_energy<integrator>(store_, gravity_.value(), forces_valid_, scalar(clock_.dt), e);
         if constexpr (has_bonds) e.bond_strain = bond_energy();
         if constexpr (has_contacts) e.contact_elastic = contact_energy();
+        if constexpr (has_fields) e.field_stored = fields_.energy(store_, gravity_.value());
     }
     /// Starts the ledger at the current state, the forces and the list brought up to date first.
     void start_ledger() {
@@ -399,6 +426,7 @@ private:
     sim::local_damping damping_;
     sim::time_step_policy<scalar> time_step_;
     ledger_type ledger_;
+    field_set fields_;
     sim::thread_scheduler<dimension> scheduler_;
 };
 

@@ -18,6 +18,10 @@
 ///                     cuts a tangential spring back
 ///   breakage          the strain energy a bond held when it broke
 ///   local_damping     Cundall's local damping: integral of alpha sum |F_c| |v_c|
+///   field_stored      what the model's fields store (concepts/field.hpp): the buoyancy
+///                     potential, the springs of the contacts with rigid walls
+///   field_dissipated  what the fields take out of the motion: water drag, the wall contacts'
+///                     dashpots and slip (a moving wall's work is in work_in)
 ///
 /// The balance `start + work_in = stored + dissipated` holds up to the time discretisation
 /// (second order in dt for velocity Verlet), the change of the Mindlin tangential stiffness
@@ -40,10 +44,16 @@ struct energy_balance {
     double friction = 0.0;          ///< J dissipated by sliding
     double breakage = 0.0;          ///< J released by broken bonds
     double local_damping = 0.0;     ///< J dissipated by local damping
+    double field_stored = 0.0;      ///< J stored by the fields (buoyancy potential, wall springs)
+    double field_dissipated = 0.0;  ///< J dissipated by the fields (drag, wall dashpots and slip)
     double start = 0.0;             ///< J stored at the start of the ledger
 
-    [[nodiscard]] double stored() const noexcept { return kinetic + bond_strain + contact_elastic + gravity_potential; }
-    [[nodiscard]] double dissipated() const noexcept { return damping + friction + breakage + local_damping; }
+    [[nodiscard]] double stored() const noexcept {
+        return kinetic + bond_strain + contact_elastic + gravity_potential + field_stored;
+    }
+    [[nodiscard]] double dissipated() const noexcept {
+        return damping + friction + breakage + local_damping + field_dissipated;
+    }
     /// start + work_in - stored - dissipated, J: zero for an exact integration.
     [[nodiscard]] double residual() const noexcept { return start + work_in - stored() - dissipated(); }
     /// |residual| over the energy that went through the ledger (the larger of the work done,

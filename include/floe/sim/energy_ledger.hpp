@@ -5,9 +5,10 @@
 ///
 /// Stored energies are read off the state when the ledger is asked (`now`); what flows in and
 /// out is tallied as the run goes. Each thread adds what its share of the force loops
-/// dissipates (contact dashpots, Coulomb slip, local damping) and the power of its driven
-/// particles to its own `tally`; after each force evaluation `account` folds the tallies into
-/// the balance in thread order and integrates the driven power by the trapezoidal rule,
+/// dissipates (contact dashpots, Coulomb slip, local damping, the model's fields) and the power
+/// of its driven particles and moving walls to its own `tally`; after each force evaluation
+/// `account` folds the tallies into the balance in thread order and integrates the driven power
+/// by the trapezoidal rule,
 ///
 ///   W_in += h (P_{n-1} + P_n) / 2,   P = -sum over driven particles of F . v + T . w,
 ///
@@ -16,6 +17,7 @@
 /// the ledger's `memory`, kept by neighbour-list slot.
 #pragma once
 
+#include <floe/concepts/field.hpp>
 #include <floe/core/energy.hpp>
 #include <floe/detail/force_sink.hpp>
 #include <floe/store/particle_store.hpp>
@@ -42,6 +44,7 @@ public:
     /// What one thread tallies between two `account` calls, J and W.
     struct tally {
         double damping = 0.0, friction = 0.0, local = 0.0, power_in = 0.0;
+        field_tally field; ///< what the model's fields dissipated and put in
     };
 
     /// Whether the tallies run (from the first step, or the first after `restart`).
@@ -71,8 +74,9 @@ public:
     void account(double h) noexcept {
         double power = 0.0;
         for (auto& q : parts_) {
-            power += q.power_in;
+            power += q.power_in + q.field.power_in;
             balance_.damping += q.damping;
+            balance_.field_dissipated += q.field.dissipated;
             balance_.friction += q.friction;
             balance_.local_damping += q.local;
             q = {};

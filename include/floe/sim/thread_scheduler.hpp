@@ -288,6 +288,7 @@ void thread_scheduler<Dim>::step(Sim& s, std::size_t n, scalar h, unsigned team)
 #pragma omp single
             {
                 prepare(s);
+                if constexpr (Sim::has_fields) s.fields_.prepare(s.store_, s.evaluation_time(scalar(0)));
                 if constexpr (Sim::has_contacts) split_.balance(s.contacts_.list.pair_count(), nt);
             }
             forces_share(s, scalar(0), t, nt);
@@ -306,12 +307,15 @@ void thread_scheduler<Dim>::step(Sim& s, std::size_t n, scalar h, unsigned team)
 #pragma omp single
             {
                 s.clock_.set_step(base + k);
+                if constexpr (Sim::has_fields)
+                    if (k > 0 || initial) s.fields_.commit(s.store_);
                 if constexpr (Sim::tracks_energy) {
                     if (k > 0) s.ledger_.account(double(h));
                     else if (initial) s.ledger_.account(0.0);
                 }
                 commit_pending(s);
                 prepare(s);
+                if constexpr (Sim::has_fields) s.fields_.prepare(s.store_, s.evaluation_time(h));
                 if constexpr (Sim::has_contacts) split_.balance(s.contacts_.list.pair_count(), nt);
             }
             forces_share(s, h, t, nt);
@@ -327,6 +331,8 @@ void thread_scheduler<Dim>::step(Sim& s, std::size_t n, scalar h, unsigned team)
         }
     }
     s.clock_.set_step(base + n);
+    if constexpr (Sim::has_fields)
+        if (n > 0 || initial) s.fields_.commit(s.store_);
     if constexpr (Sim::tracks_energy) {
         if (n > 0) s.ledger_.account(double(h));
         else if (initial) s.ledger_.account(0.0);

@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: MIT
+/// @file
+/// `sim::field_set`: the external fields of a model (concepts/field.hpp), held in the model's
+/// order, with their optional members' defaults. An empty set (a model without fields) is an
+/// empty tuple whose calls compile to nothing.
+#pragma once
+
+#include <floe/concepts/field.hpp>
+#include <floe/store/particle_store.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <tuple>
+#include <type_traits>
+#include <utility>
+
+namespace floe::sim {
+
+template <class Dim, class Contact, class Fields>
+class field_set;
+
+/// The fields `F...` of dimension Dim and contact law Contact (see the file comment).
+template <class Dim, class Contact, class... F>
+class field_set<Dim, Contact, std::tuple<F...>> {
+public:
+    using context = field_context<Dim, Contact>;
+    static constexpr bool empty = sizeof...(F) == 0;
+
+    /// The field of type T (the first, if the model lists it twice).
+    template <class T>
+    [[nodiscard]] T& get() noexcept {
+        return std::get<T>(fields_);
+    }
+    template <class T>
+    [[nodiscard]] const T& get() const noexcept {
+        return std::get<T>(fields_);
+    }
+
+    void prepare(const particle_store<Dim>& p, double time) {
+        each([&](auto& f) {
+            if constexpr (requires { f.prepare(p, time); }) f.prepare(p, time);
+        });
+    }
+    void apply(context& ctx) {
+        each([&](auto& f) { f.apply(ctx); });
+        each([&](auto& f) {
+            if constexpr (requires { f.finish(ctx); }) f.finish(ctx);
+        });
+    }
+    void commit(const particle_store<Dim>& p) {
+        each([&](auto& f) {
+            if constexpr (requires { f.commit(p); }) f.commit(p);
+        });
+    }
+    /// After the particles were reordered: order[new] = old.
+    void permute(std::span<const std::uint32_t> order) {
+        each([&](auto& f) {
+            if constexpr (requires { f.permute(order); }) f.permute(order);
+        });
+    }
+    /// The energy the fields store under gravity g, J.
+    [[nodiscard]] double energy(const particle_store<Dim>& p, const typename Dim::vector& g) const {
+        double e = 0.0;
+        std::apply(
+            [&](const auto&... f) {
+                (
+                    [&] {
+                        if constexpr (requires { f.energy(p, g); }) e += double(f.energy(p, g));
+                    }(),
+                    ...);
+            },
+            fields_);
+        return e;
+    }
+
+    /// For checkpoints (io/checkpoint.hpp): each field in the model's order.
+    template <class Archive>
+    void serialize(Archive& ar) {
+        each([&](auto& f) { ar(f); });
+    }
+
+private:
+    template <class Fn>
+    void each(Fn&& fn) {
+        std::apply([&](auto&... f) { (fn(f), ...); }, fields_);
+    }
+
+    std::tuple<F...> fields_;
+};
+
+} // namespace floe::sim
