@@ -30,5 +30,6 @@
 #include <floe/scene/bonding.hpp>
 #include <floe/scene/granular_box.hpp>
 #include <floe/scene/lattice.hpp>
+#include <floe/scene/level_ice.hpp>
 #include <floe/scene/specimen.hpp>
 #include <floe/simulation.hpp>

@@ -131,6 +131,16 @@ public:
         }
     }
 
+    /// Sets the mass of particle `i` (an index), its moment of inertia scaled with it: a weight
+    /// carried on the particle, such as a point load m g. Throws `floe::invalid_argument` for a
+    /// mass that is not finite and positive.
+    void set_mass(std::size_t i, S m) {
+        detail::require_positive("mass", m);
+        inertia_[i] *= m / mass_[i];
+        mass_[i] = m;
+        set_motion(i, motion_[i]);
+    }
+
     [[nodiscard]] std::size_t size() const noexcept { return radius_.size(); }
     [[nodiscard]] bool empty() const noexcept { return radius_.empty(); }
     [[nodiscard]] const Dim& dimension() const noexcept { return dim_; }
