@@ -187,3 +187,20 @@ TEST_CASE_TEMPLATE("particle_store: fixed and driven particles follow their moti
     CHECK(ps.angular_velocity(c).norm() > S(0));
 }
 }
+
+TEST_CASE_TEMPLATE("particle_store: set_mass carries a weight and scales the inertia with it", Dim,
+                   floe::disk2d<double>, floe::sphere3d<double>) {
+    floe::particle_store<Dim> p(floe_test::make_dimension<Dim>());
+    p.add_material(floe_test::ice<double>());
+    p.add(spec_at<Dim>(0.0, 0.01));
+    p.add(spec_at<Dim>(0.1, 0.01, floe::motion::fixed));
+    const double m = p.mass()[0], in = p.inertia()[0];
+    p.set_mass(0, 3.0 * m);
+    CHECK(p.mass()[0] == doctest::Approx(3.0 * m));
+    CHECK(p.inertia()[0] == doctest::Approx(3.0 * in));
+    CHECK(p.inv_mass()[0] == doctest::Approx(1.0 / (3.0 * m)));
+    p.set_mass(1, 2.0 * m); // a fixed particle stays fixed
+    CHECK(p.inv_mass()[1] == 0.0);
+    CHECK_THROWS_WITH_AS(p.set_mass(0, 0.0), doctest::Contains("mass"), floe::invalid_argument);
+    CHECK_THROWS_AS(p.set_mass(0, std::numeric_limits<double>::quiet_NaN()), floe::invalid_argument);
+}
