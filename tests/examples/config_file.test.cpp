@@ -12,17 +12,21 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <random>
+#include <string>
 #include <string_view>
 #include <system_error>
 #include <vector>
 
 namespace {
 
-/// A file in the temp directory that is removed again at the end of the test.
+/// A file in the temp directory that is removed again at the end of the test. Its name gets a
+/// number of this process's own: ctest runs the cases side by side.
 class temp_file {
 public:
     temp_file(std::string_view name, std::string_view text)
-        : path_((std::filesystem::temp_directory_path() / std::string(name)).string()) {
+        : path_((std::filesystem::temp_directory_path() / (std::to_string(std::random_device{}()) + "_" + std::string(name)))
+                    .string()) {
         std::ofstream out(path_, std::ios::binary);
         out << text;
     }

@@ -70,7 +70,7 @@ struct section_moduli {
 /// smaller) by their Taylor series, whose first omitted terms, phi^11/11! and phi^10/10!, lie
 /// below 1e-20 relative there; above by std::sin and std::cos.
 template <class S>
-inline void sin_one_minus_cos(S phi, S& sin_phi, S& one_minus_cos) noexcept {
+FLOE_LANE_INLINE void sin_one_minus_cos(S phi, S& sin_phi, S& one_minus_cos) noexcept {
     const S p2 = phi * phi;
     if (p2 < S(1) / S(4096)) {
         // Horner with the reciprocals as constants (a division each would cost more than the rest)
@@ -86,7 +86,7 @@ inline void sin_one_minus_cos(S phi, S& sin_phi, S& one_minus_cos) noexcept {
 
 /// `sin_one_minus_cos` lane by lane: the series on both lanes when both angles are small.
 template <class S>
-inline void sin_one_minus_cos(detail::pack2<S> phi, detail::pack2<S>& sin_phi, detail::pack2<S>& one_minus_cos) noexcept {
+FLOE_LANE_INLINE void sin_one_minus_cos(detail::pack2<S> phi, detail::pack2<S>& sin_phi, detail::pack2<S>& one_minus_cos) noexcept {
     using P = detail::pack2<S>;
     const P p2 = phi * phi;
     if ((p2 < P(S(1) / S(4096))).lane(0) && (p2 < P(S(1) / S(4096))).lane(1)) [[likely]] {
