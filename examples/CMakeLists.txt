@@ -174,4 +174,30 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
               -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
     set_tests_properties(example.collision.${what} PROPERTIES LABELS examples)
   endforeach()
+  # ice_structure: bad input (one error line naming the cause, exit 2), a run that never
+  # reaches the structure (exit 4, no load printed), and a short run that loads it
+  foreach(case "angle_90|--angle,90|--angle must be in (0, 90)" "angle_zero|--angle,0|--angle must be positive"
+               "ice_sinks|--rho-i,1030|would not float" "one_row|--d,0.4|under 2 particle rows"
+               "negative_speed|--speed,-0.1|--speed must be positive" "negative_drag|--drag-heave,-1|--drag-heave must not be negative"
+               "structure_inside|--gap,-0.05|--gap must not be negative" "bad_dim|--dim,1|--dim must be 2 or 3"
+               "unknown_option|--bogus,1|unknown option --bogus" "nan_thickness|--h-ice,nan|--h-ice must be a finite number")
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 what)
+    list(GET parts 1 args)
+    list(GET parts 2 match)
+    add_test(NAME example.ice_structure.${what}
+      COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_ice_structure>" "-DARGS=${args}" -DEXPECT=2
+              "-DMATCH=${match}" -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
+    set_tests_properties(example.ice_structure.${what} PROPERTIES LABELS examples)
+  endforeach()
+  add_test(NAME example.ice_structure.never_reached
+    COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_ice_structure>"
+            "-DARGS=--length,5,--gap,1,--speed,0.1,--max-time,0.05,--quiet" -DEXPECT=4 "-DMATCH=did not reach the structure"
+            "-DOUT_NOT=peak" -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
+  set_tests_properties(example.ice_structure.never_reached PROPERTIES LABELS examples)
+  add_test(NAME example.ice_structure.short_run
+    COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_ice_structure>"
+            "-DARGS=--length,8,--max-time,0.3,--json,--quiet" -DEXPECT=0 "-DOUT_MATCH=\"peak_Fx\": " "-DOUT_NOT=\"peak_Fx\": 0,"
+            -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
+  set_tests_properties(example.ice_structure.short_run PROPERTIES LABELS examples)
 endif()

@@ -34,6 +34,7 @@
 #include <string>
 #include <string_view>
 #include <unistd.h>
+#include <utility>
 #include <vector>
 
 namespace cli {
@@ -51,7 +52,14 @@ struct option {
 
 class options {
 public:
-    explicit options(floe::scene::test_kind kind) : kind_(kind) {
+    /// The options of another example: its name (the first line of its checkpoints' note) and
+    /// its table of options with their defaults.
+    options(std::string example, std::map<std::string, option> table) : example_(std::move(example)), o_(std::move(table)) {
+        for (const auto& [k, o] : o_) defaults_[k] = o.value;
+    }
+
+    /// The options of the specimen test `kind`.
+    explicit options(floe::scene::test_kind kind) : kind_(kind), example_(example_name(kind)) {
         const bool bend = kind == floe::scene::test_kind::bending;
         const auto paper = floe::scene::paper_specimen(kind, 0.01); // the defaults: the paper's at d = 10 mm
         const auto value = [](double v) { return fmt::format("{:g}", v); };
@@ -121,11 +129,11 @@ public:
         const std::vector<std::string> args(argv + 1, argv + argc);
         parse_tokens(args, "");
         std::vector<std::string> tokens;
-        if (const std::string from = str("restart"); !from.empty()) {
+        if (const std::string from = o_.contains("restart") ? str("restart") : ""; !from.empty()) {
             restart_ = read_restart_note(from);
             tokens = restart_;
         }
-        const std::string file = str("config");
+        const std::string file = o_.contains("config") ? str("config") : "";
         if (!file.empty()) {
             const auto more = config_tokens(file);
             for (std::size_t k = 0; k + 1 < more.size(); k += 2) {
@@ -151,7 +159,7 @@ public:
     /// The options that define the run (all but outputs, threads and the time limit), as
     /// "--key=value" tokens: what a checkpoint keeps for `--restart`.
     [[nodiscard]] std::string run_note() const {
-        std::string note = "example=" + example_name(kind_) + "\n";
+        std::string note = "example=" + example_ + "\n";
         for (const auto& [k, o] : o_)
             if (!is_output(k)) note += "--" + k + "=" + o.value + "\n";
         return note;
@@ -230,7 +238,7 @@ private:
             at = end == std::string::npos ? note.text.size() : end + 1;
         }
         // the first line names the example (and so the test) that wrote the checkpoint
-        const std::string mine = example_name(kind_);
+        const std::string& mine = example_;
         const std::string head = tokens.empty() ? "" : tokens.front();
         if (head.rfind("example=", 0) != 0)
             throw floe::io::checkpoint_error(fmt::format("checkpoint {} does not say which example wrote it; {} "
@@ -252,7 +260,8 @@ private:
         return tokens;
     }
 
-    floe::scene::test_kind kind_;
+    floe::scene::test_kind kind_ = floe::scene::test_kind::bending;
+    std::string example_;
     std::map<std::string, option> o_;
     std::map<std::string, std::string> defaults_;
     std::vector<std::string> restart_; ///< the options of the --restart checkpoint

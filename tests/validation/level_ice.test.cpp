@@ -107,42 +107,41 @@ TEST_CASE("level ice V0: the sheet floats at rho_i / rho_w and settles unbroken"
     CHECK(s.ice.h_over_d == doctest::Approx(3.598).epsilon(1e-3));
 }
 
+/// Two equal sheets of `lengths` characteristic lengths settled 2 s, one carrying `load` N on
+/// its top particle nearest `where` of the way from its front to its far end; `w(x)`: how much
+/// lower the loaded one lies at x.
+struct loaded_pair {
+    sheet unloaded, loaded;
+    double x_load = 0.0;
+    loaded_pair(double lengths, double load, double where) : unloaded(lengths, 1e9, false), loaded(lengths, 1e9, false) {
+        const double x = loaded.ice.front - 0.5 * d - where * (loaded.ice.front - loaded.ice.back - d);
+        const std::size_t i = loaded.top_particle_at(x);
+        auto& p = loaded.sim.particles();
+        p.set_mass(i, p.mass()[i] + load / g);
+        loaded.sim.refresh();
+        unloaded.run(2.0);
+        loaded.run(2.0);
+        x_load = p.x(0)[i];
+    }
+    [[nodiscard]] double w(double x) const { return unloaded.height_at(x) - loaded.height_at(x); }
+};
+
 TEST_CASE("level ice V1: a point load at the free end deflects the sheet as Hetenyi's beam") {
     const double load = 1.0; // N over b = 1 m
-    sheet unloaded(6.0, 1e9, false), loaded(6.0, 1e9, false);
-    const double x_load = loaded.ice.front - 0.5 * d;
-    const std::size_t i = loaded.top_particle_at(x_load);
-    auto& p = loaded.sim.particles();
-    p.set_mass(i, p.mass()[i] + load / g);
-    loaded.sim.refresh();
-    unloaded.run(2.0);
-    loaded.run(2.0);
-    const double beta = loaded.beta, k = loaded.k;
-    const double xi = p.x(0)[i];
-    const double w0 = unloaded.height_at(xi) - loaded.height_at(xi);
+    const loaded_pair s(6.0, load, 0.0);
+    const double beta = s.loaded.beta, k = s.loaded.k;
+    const double w0 = s.w(s.x_load);
     CHECK(w0 == doctest::Approx(2.0 * load * beta / k).epsilon(0.05));
     // the profile: e^(-beta x) cos(beta x), against the end value
-    for (double bx : {0.5, 1.0, 2.0}) {
-        const double x = xi - bx / beta;
-        const double w = unloaded.height_at(x) - loaded.height_at(x);
-        CHECK(w / w0 == doctest::Approx(std::exp(-bx) * std::cos(bx)).epsilon(0.05).scale(0.05));
-    }
+    for (double bx : {0.5, 1.0, 2.0})
+        CHECK(s.w(s.x_load - bx / beta) / w0 == doctest::Approx(std::exp(-bx) * std::cos(bx)).epsilon(0.05).scale(0.05));
     CHECK(k == doctest::Approx(rho_w * g * b).epsilon(0.02)); // the lattice's k is near the continuum's
 }
 
 TEST_CASE("level ice V1: a point load in the middle deflects the sheet by P beta / (2 k)") {
     const double load = 1.0;
-    sheet unloaded(8.0, 1e9, false), loaded(8.0, 1e9, false);
-    const double x_mid = 0.5 * (loaded.ice.front + loaded.ice.back);
-    const std::size_t i = loaded.top_particle_at(x_mid);
-    auto& p = loaded.sim.particles();
-    p.set_mass(i, p.mass()[i] + load / g);
-    loaded.sim.refresh();
-    unloaded.run(2.0);
-    loaded.run(2.0);
-    const double xi = p.x(0)[i];
-    const double w0 = unloaded.height_at(xi) - loaded.height_at(xi);
-    CHECK(w0 == doctest::Approx(load * loaded.beta / (2.0 * loaded.k)).epsilon(0.05));
+    const loaded_pair s(8.0, load, 0.5);
+    CHECK(s.w(s.x_load) == doctest::Approx(load * s.loaded.beta / (2.0 * s.loaded.k)).epsilon(0.05));
 }
 
 TEST_CASE("level ice V2: a growing end load breaks the floating sheet at Hetenyi's moment") {

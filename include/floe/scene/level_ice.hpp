@@ -37,6 +37,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstddef>
 #include <limits>
 #include <numbers>
@@ -45,6 +46,15 @@
 #include <vector>
 
 namespace floe::scene {
+
+namespace level_ice_detail {
+/// A number as printf's %g writes it, for messages.
+[[nodiscard]] inline std::string g(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+} // namespace level_ice_detail
 
 /// floe's lattice in three-point bending at one h/d: E_s / E_b and sigma_f / sigma_b.
 struct lattice_ratios {
@@ -110,6 +120,7 @@ struct level_ice_spec {
 struct level_ice {
     std::size_t first = 0, count = 0;      ///< store indices [first, first + count) at build time
     std::vector<particle_id> held;         ///< the far end's fixed particles
+    particle_id far_end = 0;               ///< a particle at the far end (its piece is the sheet)
     std::size_t rows = 0, layers = 0;      ///< lattice rows (2D: through the thickness) and layers
     double thickness = 0.0;                ///< the lattice's h, outer edge to outer edge, m
     double bottom = 0.0, top = 0.0;        ///< heights of the sheet's faces after the draft, m
@@ -138,8 +149,8 @@ level_ice build_level_ice(Sim& sim, const level_ice_spec& spec) {
     if (spec.material >= mats.size()) throw invalid_argument("ice material " + std::to_string(spec.material) + " not added");
     const double rho_i = double(mats[spec.material].density);
     if (!(rho_i < spec.rho_w))
-        throw invalid_argument("ice density " + std::to_string(rho_i) + " kg/m^3 is not below the water's " +
-                               std::to_string(spec.rho_w) + ": the sheet would not float");
+        throw invalid_argument("ice density " + level_ice_detail::g(rho_i) + " kg/m^3 is not below the water's " +
+                               level_ice_detail::g(spec.rho_w) + ": the sheet would not float");
     const double d = spec.d;
     const std::size_t per_row = std::size_t(std::max(2.0, std::round(spec.length / d)));
     level_ice out;
@@ -149,14 +160,14 @@ level_ice build_level_ice(Sim& sim, const level_ice_spec& spec) {
         out.layers = 1;
         out.thickness = hex_height(out.rows, d);
         if (out.rows < 2)
-            throw invalid_argument("an ice sheet of " + std::to_string(spec.thickness) + " m at d = " + std::to_string(d) +
+            throw invalid_argument("an ice sheet of " + level_ice_detail::g(spec.thickness) + " m at d = " + level_ice_detail::g(d) +
                                    " m has under 2 particle rows: use a smaller --d");
         sites = hex_sites(out.rows, per_row, 1, d, spec.front - double(per_row) * d, 0.0);
     } else {
         out.layers = layers_for_thickness(spec.thickness, d);
         out.thickness = hcp_thickness(out.layers, d);
         if (out.layers < 2)
-            throw invalid_argument("an ice sheet of " + std::to_string(spec.thickness) + " m at d = " + std::to_string(d) +
+            throw invalid_argument("an ice sheet of " + level_ice_detail::g(spec.thickness) + " m at d = " + level_ice_detail::g(d) +
                                    " m has under 2 particle layers: use a smaller --d");
         out.rows = spec.width > 0.0 ? rows_for_height(spec.width, d) : 2;
         sites = hex_sites(out.rows, per_row, out.layers, d, spec.front - double(per_row) * d, 0.0, 0.0);
@@ -165,7 +176,10 @@ level_ice build_level_ice(Sim& sim, const level_ice_spec& spec) {
     // heights of the sites (before the draft) and the whole weight
     const double r = 0.5 * d;
     const auto height = [&](const site& s) { return D == 2 ? s.y : s.z; };
-    const double b = D == 2 ? double(sim.particles().dimension().thickness) : 0.0;
+    const double b = [&] {
+        if constexpr (D == 2) return double(sim.particles().dimension().thickness);
+        else return 0.0;
+    }();
     const auto submerged = [&](double z) {
         if constexpr (D == 2) return double(field::submerged_disk(r, b, z).volume);
         else return double(field::submerged_sphere(r, z).volume);
@@ -190,6 +204,7 @@ level_ice build_level_ice(Sim& sim, const level_ice_spec& spec) {
         x_min = std::min(x_min, s.x - r);
         x_max = std::max(x_max, s.x + r);
     }
+    double far_x = std::numeric_limits<double>::infinity();
     for (const auto& s : sites) {
         particle_spec<Dim> p;
         p.radius = S(r);
@@ -205,6 +220,7 @@ level_ice build_level_ice(Sim& sim, const level_ice_spec& spec) {
         if (hold) p.motion = motion::fixed;
         const particle_id id = sim.add_particle(p);
         if (hold) out.held.push_back(id);
+        if (s.x < far_x) far_x = s.x, out.far_end = id;
     }
     out.count = sites.size();
     out.bottom = offset;

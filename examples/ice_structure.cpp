@@ -1,0 +1,170 @@
+// SPDX-License-Identifier: MIT
+/// @file
+/// Level ice against an inclined structure: a floating bonded ice sheet, calibrated to a target
+/// Young's modulus and flexural strength, and a rigid slope moving into it at constant speed
+/// (docs/ice-structure.md). Prints the peak and mean ice load per unit width against
+/// Croasdale's 2D breaking load, the through-thickness cracks with their breaking lengths
+/// against pi / (4 beta), and the load's dominant period; `--json` prints them as one JSON
+/// object, `--csv FILE` writes the load record. All options and their defaults:
+/// ice_structure --help
+///
+/// `break_ice` below is the whole problem: the model, the ice, the water, the structure, the time
+/// step, the run and the measurement. The command line and the printout are in
+/// common/ice_cli.hpp.
+#include "common/ice_cli.hpp"
+
+#include <floe/floe.hpp>
+#include <floe/io/break_log.hpp>
+#include <floe/measure/ice_sheet.hpp>
+#include <floe/scene/level_ice.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <unistd.h>
+
+namespace {
+
+template <class Dim>
+ice::report break_ice(const ice::params& in, Dim dim, cli::progress_bar& progress) {
+    using S = typename Dim::scalar;
+    constexpr int D = Dim::dim, up = D - 1;
+    using structure = floe::field::walls<floe::contact::hertz>;
+
+    // 1. The model: Hertz contacts and parallel bonds as in the lab tests, still water and a
+    //    rigid structure as fields.
+    using model = floe::model<Dim, floe::contact::hertz, floe::bond::parallel_bond, floe::integrate::velocity_verlet,
+                              floe::field::water, structure>;
+
+    // 2. The ice: the lattice's h/d decides the bond that gives the target E and sigma_f
+    //    through floe's own bending ratios (scene::calibrated_bond).
+    ice::report r;
+    r.in = in;
+    r.rows = D == 2 ? floe::scene::rows_for_height(in.h_ice, in.d) : floe::scene::layers_for_thickness(in.h_ice, in.d);
+    r.h = D == 2 ? floe::scene::hex_height(r.rows, in.d) : floe::scene::hcp_thickness(r.rows, in.d);
+    r.h_over_d = r.h / in.d;
+    const auto bond = floe::scene::calibrated_bond(D, in.youngs, in.sigma_f, r.h_over_d);
+    r.e_b = bond.youngs_modulus;
+    r.sigma_b = bond.tensile_strength;
+    floe::simulation<model> sim{dim, floe::contact::hertz{{.restitution = in.e, .friction = in.mu}},
+                                floe::bond::parallel_bond{bond}};
+    const auto ice_material = sim.add_material({S(in.rho_i), S(in.youngs), S(in.nu)});
+    floe::scene::level_ice_spec spec;
+    spec.thickness = in.h_ice;
+    spec.length = in.length;
+    spec.width = in.width;
+    spec.d = in.d;
+    spec.rho_w = in.rho_w;
+    spec.material = ice_material;
+    spec.hold_far_end = false; // a wall behind it holds it (step 4)
+    const auto sheet = floe::scene::build_level_ice(sim, spec);
+    r.particles = sheet.count;
+    r.bonds = sheet.bonds;
+
+    // 3. The water: buoyancy and drag under gravity.
+    typename Dim::vector g = Dim::vector::Zero();
+    g[up] = S(-9.81);
+    sim.set_gravity(g);
+    floe::field::water::parameters water;
+    water.density = in.rho_w;
+    water.form_drag = in.drag_form;
+    water.skin_drag = in.drag_skin;
+    water.heave_drag = in.drag_heave;
+    sim.template field<floe::field::water>() = floe::field::water(water);
+
+    // 4. The structure: a steel slope rising away from the ice at alpha, its waterline `gap`
+    //    ahead of the ice's lowest front corner, moving into the ice at `speed`; its own
+    //    friction mu_s. The sheet's far end rests against a fixed vertical wall.
+    auto& walls = sim.template field<structure>();
+    walls.set_law(floe::contact::hertz{{.restitution = in.e, .friction = in.mu_structure}});
+    floe::field::plane_wall slope;
+    const double a = in.angle();
+    const double waterline = sheet.front + in.gap + (0.0 - sheet.bottom) / std::tan(a);
+    slope.point = {waterline, 0.0, 0.0};
+    slope.normal[0] = -std::sin(a);
+    slope.normal[std::size_t(up)] = std::cos(a);
+    slope.velocity = {-in.speed, 0.0, 0.0};
+    slope.material = {7850.0, 200e9, 0.3};
+    walls.add(slope);
+    // behind the sheet a vertical wall keeps it from moving away: it may heave and turn
+    floe::field::plane_wall back;
+    back.point = {sheet.back, 0.0, 0.0};
+    back.normal = {1.0, 0.0, 0.0};
+    back.material = slope.material;
+    walls.add(back);
+    for (std::size_t i = 0; i < sim.particles().size(); ++i) { // a structure inside the ice is a bad scene
+        double dist = 0.0;
+        for (int k = 0; k < D; ++k) dist += (double(sim.particles().x(k)[i]) - slope.point[std::size_t(k)]) * slope.normal[std::size_t(k)];
+        if (dist < double(sim.particles().radius()[i]))
+            throw floe::invalid_argument("the structure starts inside the ice (--gap, --angle)");
+    }
+
+    // 5. The time step: a fraction of the stable one of the lattice (a wall contact's is
+    //    close to a pair's, docs/model.md).
+    r.dt = in.dt_factor * sim.critical_time_step();
+    sim.set_time_step(r.dt);
+    sim.set_threads(in.threads);
+
+    // 6. The run: sample the load per unit width; find the sheet's pieces at each sample and
+    //    log a crack each time the piece with the far end loses a cross-section or more.
+    const double width = [&] {
+        if constexpr (D == 2) return double(dim.thickness);
+        else return double(sheet.rows) * in.d;
+    }();
+    const std::size_t per_sample = std::max<std::size_t>(1, std::size_t(std::llround(in.sample / r.dt)));
+    const std::size_t cross_section = D == 2 ? sheet.rows : sheet.rows * sheet.layers;
+    std::size_t sheet_size = sheet.count;
+    const auto start = std::chrono::steady_clock::now();
+    while (sim.time() < in.max_time && !cli::stop_requested) {
+        sim.step(per_sample);
+        const auto& load = walls.load(0);
+        const auto pieces = floe::measure::find_pieces(sim);
+        r.record.push_back({sim.time(), load.force[0] / width, load.force[std::size_t(up)] / width, sim.breaks().size(),
+                            pieces.count()});
+        if (load.contacts > 0 && r.first_contact < 0.0) r.first_contact = sim.time();
+        const auto& p = sim.particles();
+        const std::uint32_t main = pieces.piece[p.index_of(sheet.far_end)];
+        if (pieces.size[main] + cross_section <= sheet_size) {
+            double front = -1e300;
+            for (std::size_t i = 0; i < p.size(); ++i)
+                if (pieces.piece[i] == main) front = std::max(front, double(p.x(0)[i] + p.radius()[i]));
+            const double contact = walls.point_at(0, sim.time())[0];
+            r.cracks.push_back({sim.time(), front, contact - front, sheet_size - pieces.size[main]});
+        }
+        sheet_size = pieces.size[main];
+        progress(sim.time(), load.force[0] / width, sim.breaks().size());
+    }
+    r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.breaks = sim.breaks();
+
+    // 7. The measurement: peak and mean after the first contact, the dominant period, and the
+    //    closed-form references (Croasdale's breaking load, pi / (4 beta)).
+    ice::analyse(r);
+    r.croasdale = ice::croasdale_breaking(a, in.mu_structure, in.sigma_f, in.rho_w, r.h, in.youngs);
+    r.breaking_length_theory = ice::breaking_length(in.rho_w, r.h, in.youngs);
+    return r;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    return cli::guarded_main([&] {
+        cli::options o("ice_structure", ice::option_table());
+        o.parse(argc, argv);
+        if (o.flag("help")) {
+            o.print_help(argv[0]);
+            return 0;
+        }
+        const ice::params in = ice::to_params(o);
+        cli::progress_bar bar(!o.flag("quiet") && isatty(fileno(stderr)));
+        std::signal(SIGINT, cli::request_stop);
+        const ice::report r = in.dim == 3 ? break_ice(in, floe::sphere3d<double>{}, bar)
+                                              : break_ice(in, floe::disk2d<double>{1.0}, bar);
+        std::signal(SIGINT, SIG_DFL);
+        bar.done();
+        if (!o.str("csv").empty()) ice::write_csv(o.str("csv"), r);
+        if (!o.str("break-log").empty()) floe::io::write_break_log_csv(o.str("break-log"), r.breaks);
+        return ice::print_report(r, o.flag("json"));
+    });
+}

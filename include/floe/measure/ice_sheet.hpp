@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: MIT
+/// @file
+/// What a breaking ice sheet shows: its pieces (the connected components of the graph of intact
+/// bonds, by union-find with path halving), the through-thickness cracks (each time the piece
+/// holding the sheet's far end loses particles to a new piece), and the dominant period of a
+/// load record (the largest peak of its discrete Fourier transform, the mean taken out).
+#pragma once
+
+#include <floe/core/error.hpp>
+#include <floe/store/bond_store.hpp>
+#include <floe/store/particle_store.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <numbers>
+#include <span>
+#include <vector>
+
+namespace floe::measure {
+
+/// The pieces of a bonded scene: piece[i] of each particle (store index), numbered 0, 1, ... in
+/// the order of their lowest index, and their sizes.
+struct pieces {
+    std::vector<std::uint32_t> piece; ///< per particle
+    std::vector<std::size_t> size;    ///< per piece
+    [[nodiscard]] std::size_t count() const noexcept { return size.size(); }
+};
+
+/// The connected components of the intact bonds between `n` particles (bond b joins first[b]
+/// and second[b] while alive[b]).
+[[nodiscard]] inline pieces find_pieces(std::size_t n, std::span<const std::uint32_t> first,
+                                        std::span<const std::uint32_t> second, std::span<const std::uint8_t> alive) {
+    std::vector<std::uint32_t> parent(n);
+    for (std::size_t i = 0; i < n; ++i) parent[i] = std::uint32_t(i);
+    const auto root = [&](std::uint32_t i) {
+        while (parent[i] != i) i = parent[i] = parent[parent[i]];
+        return i;
+    };
+    for (std::size_t b = 0; b < first.size(); ++b) {
+        if (!alive[b]) continue;
+        const std::uint32_t a = root(first[b]), c = root(second[b]);
+        if (a != c) parent[std::max(a, c)] = std::min(a, c);
+    }
+    pieces out;
+    out.piece.assign(n, 0);
+    std::vector<std::uint32_t> label(n, UINT32_MAX);
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t r = root(std::uint32_t(i));
+        if (label[r] == UINT32_MAX) {
+            label[r] = std::uint32_t(out.size.size());
+            out.size.push_back(0);
+        }
+        out.piece[i] = label[r];
+        ++out.size[label[r]];
+    }
+    return out;
+}
+
+/// The pieces of the particles and bonds of a simulation.
+template <class Sim>
+[[nodiscard]] pieces find_pieces(const Sim& sim) {
+    const auto& bs = sim.bonds();
+    return find_pieces(sim.particles().size(), bs.first(), bs.second(), bs.alive());
+}
+
+/// The period of the largest peak of the spectrum of samples `f` taken every `dt` seconds, s
+/// (frequencies k / (n dt), k = 1 .. n/2, so to a resolution of period^2 / (n dt); the mean
+/// taken out first). 0 for fewer than 4 samples or a record constant to round-off. The
+/// transform costs n^2 / 2 products: thin a long record first.
+[[nodiscard]] inline double dominant_period(std::span<const double> f, double dt) {
+    detail::require_positive("sample interval", dt);
+    const std::size_t n = f.size();
+    if (n < 4) return 0.0;
+    double mean = 0.0;
+    for (double v : f) mean += v / double(n);
+    double spread = 0.0;
+    for (double v : f) spread = std::max(spread, std::abs(v - mean));
+    if (!(spread > 1e-12 * std::max(1.0, std::abs(mean)))) return 0.0; // constant to round-off
+    double best = 0.0;
+    std::size_t best_k = 0;
+    for (std::size_t k = 1; k <= n / 2; ++k) {
+        double re = 0.0, im = 0.0;
+        const double w = 2.0 * std::numbers::pi * double(k) / double(n);
+        for (std::size_t j = 0; j < n; ++j) {
+            re += (f[j] - mean) * std::cos(w * double(j));
+            im -= (f[j] - mean) * std::sin(w * double(j));
+        }
+        const double p = re * re + im * im;
+        if (p > best) best = p, best_k = k;
+    }
+    return best_k ? double(n) * dt / double(best_k) : 0.0;
+}
+
+} // namespace floe::measure
