@@ -78,7 +78,7 @@ ice::report break_ice(const ice::params& in, Dim dim, cli::progress_bar& progres
     //    friction mu_s. The sheet's far end rests against a fixed vertical wall.
     auto& walls = sim.template field<structure>();
     walls.set_law(floe::contact::hertz{{.restitution = in.e, .friction = in.mu_structure}});
-    floe::field::plane_wall slope;
+    floe::field::rigid_wall slope;
     const double a = in.angle();
     const double waterline = sheet.front + in.gap + (0.0 - sheet.bottom) / std::tan(a);
     slope.point = {waterline, 0.0, 0.0};
@@ -88,7 +88,7 @@ ice::report break_ice(const ice::params& in, Dim dim, cli::progress_bar& progres
     slope.material = {7850.0, 200e9, 0.3};
     walls.add(slope);
     // behind the sheet a vertical wall keeps it from moving away: it may heave and turn
-    floe::field::plane_wall back;
+    floe::field::rigid_wall back;
     back.point = {sheet.back, 0.0, 0.0};
     back.normal = {1.0, 0.0, 0.0};
     back.material = slope.material;

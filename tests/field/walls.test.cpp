@@ -31,8 +31,8 @@ template <class Dim, class... Options>
 using wall_model = floe::model<Dim, hertz, floe::bond::no_bond, floe::integrate::velocity_verlet, walls, Options...>;
 
 /// The wall y = 0 (3D: z = 0) facing up, of the ice material.
-floe::field::plane_wall floor_wall(int dim, std::array<double, 3> velocity = {}) {
-    floe::field::plane_wall w;
+floe::field::rigid_wall floor_wall(int dim, std::array<double, 3> velocity = {}) {
+    floe::field::rigid_wall w;
     w.normal[std::size_t(dim - 1)] = 1.0;
     w.velocity = velocity;
     w.material = floe_test::ice<double>();
@@ -114,7 +114,7 @@ TEST_CASE_TEMPLATE("walls: a particle slides down a slope at g (sin a - mu cos a
     sim.add_material(floe_test::ice<typename Dim::scalar>());
     constexpr int up = Dim::dim - 1;
     // the slope rises along +x: normal (-sin a, cos a) in the x-up plane
-    floe::field::plane_wall w;
+    floe::field::rigid_wall w;
     w.normal[0] = -std::sin(alpha);
     w.normal[std::size_t(up)] = std::cos(alpha);
     w.material = floe_test::ice<double>();
@@ -182,7 +182,7 @@ TEST_CASE_TEMPLATE("walls: the ledger closes with a moving wall pushing particle
     sim.add_material(floe_test::ice<typename Dim::scalar>());
     auto& ws = sim.template field<walls>();
     ws.set_law(hertz{{.restitution = 0.6, .friction = 0.2}});
-    floe::field::plane_wall pusher;
+    floe::field::rigid_wall pusher;
     pusher.normal[0] = 1.0;
     pusher.point[0] = -0.02;
     pusher.velocity[0] = 0.3;
@@ -204,9 +204,101 @@ TEST_CASE_TEMPLATE("walls: the ledger closes with a moving wall pushing particle
     CHECK(std::abs(e.residual()) < 2e-3 * e.work_in);
 }
 
+TEST_CASE("walls: a sphere bounces off a vertical cylinder along its radius with the law's restitution") {
+    using Dim = floe::sphere3d<double>;
+    floe::simulation<wall_model<Dim>> sim(Dim{});
+    sim.add_material(floe_test::ice<double>());
+    auto& ws = sim.field<walls>();
+    ws.set_law(hertz{{.restitution = 0.5, .friction = 0.2}});
+    floe::field::rigid_wall pile;
+    pile.shape = floe::field::wall_shape::cylinder;
+    pile.point = {0.0, 0.0, 0.0};
+    pile.radius = 0.5;
+    pile.material = floe_test::ice<double>();
+    ws.add(pile);
+    // coming in along the diagonal of the x-y plane, at z = 0.3 (the axis is vertical)
+    const double r = 0.01, v = 0.5, s = std::sqrt(0.5);
+    floe::particle_spec<Dim> p;
+    p.radius = r;
+    p.position = {s * (0.5 + 1.001 * r), s * (0.5 + 1.001 * r), 0.3};
+    p.velocity = {-s * v, -s * v, 0.0};
+    sim.add_particle(p);
+    sim.set_time_step(2e-8);
+    double peak_x = 0.0;
+    for (int k = 0; k < 40; ++k) {
+        sim.step(1000);
+        peak_x = std::min(peak_x, ws.load(0).force[0]);
+    }
+    const auto& q = sim.particles();
+    CHECK(q.v(0)[0] == doctest::Approx(s * 0.5 * v).epsilon(0.01));
+    CHECK(q.v(1)[0] == doctest::Approx(s * 0.5 * v).epsilon(0.01));
+    CHECK(q.v(2)[0] == doctest::Approx(0.0).scale(1e-9));
+    CHECK(peak_x < 0.0); // the particle pushed the pile towards -x
+}
+
+TEST_CASE("walls: a sphere slides down an upward-breaking cone and up under a downward-breaking one") {
+    using Dim = floe::sphere3d<double>;
+    const double r = 0.01, alpha = pi / 6, mu = 0.1; // mu < (2/7) tan a: it slides
+    for (bool down : {false, true}) {
+        floe::simulation<wall_model<Dim>> sim(Dim{});
+        sim.add_material(floe_test::ice<double>());
+        auto& ws = sim.field<walls>();
+        ws.set_law(hertz{{.restitution = 0.3, .friction = mu}});
+        floe::field::rigid_wall cone;
+        cone.shape = floe::field::wall_shape::cone;
+        cone.radius = 0.3; // at z = 0
+        cone.angle = alpha;
+        cone.downward = down;
+        cone.material = floe_test::ice<double>();
+        ws.add(cone);
+        // on the surface above the +x meridian at z = 0 (upward-breaking: on top; downward: under it)
+        const double up = down ? -1.0 : 1.0;
+        floe::particle_spec<Dim> p;
+        p.radius = r;
+        p.position = {0.3 + std::sin(alpha) * r * 0.99999, 0.0, up * std::cos(alpha) * r * 0.99999};
+        sim.add_particle(p);
+        sim.set_gravity({0.0, 0.0, -up * g}); // down onto the upward cone; up (buoyancy) under the downward one
+        sim.set_time_step(1e-6);
+        sim.step(20000);
+        // along the meridian, outwards and away from the water line: (cos a, 0, -up sin a)
+        const auto speed = [&] {
+            const auto& q = sim.particles();
+            return q.v(0)[0] * std::cos(alpha) - up * q.v(2)[0] * std::sin(alpha);
+        };
+        const double v0 = speed(), t0 = sim.time();
+        sim.step(100000);
+        const double a = (speed() - v0) / (sim.time() - t0);
+        CHECK(a == doctest::Approx(g * (std::sin(alpha) - mu * std::cos(alpha))).epsilon(0.01));
+        CHECK(std::abs(sim.particles().x(1)[0]) < 1e-12); // it stays in its meridian plane
+    }
+}
+
+TEST_CASE("walls: a cylinder in a 2D model is refused") {
+    using Dim = floe::disk2d<double>;
+    floe::simulation<wall_model<Dim>> sim(floe_test::make_dimension<Dim>());
+    sim.add_material(floe_test::ice<double>());
+    floe::particle_spec<Dim> p;
+    p.radius = 0.01;
+    sim.add_particle(p);
+    floe::field::rigid_wall pile;
+    pile.shape = floe::field::wall_shape::cylinder;
+    pile.radius = 0.5;
+    pile.material = floe_test::ice<double>();
+    sim.field<walls>().add(pile);
+    sim.set_time_step(1e-6);
+    CHECK_THROWS_WITH_AS(sim.step(1), doctest::Contains("needs a 3D model"), floe::invalid_argument);
+    floe::field::rigid_wall flat = pile;
+    flat.radius = 0.0;
+    CHECK_THROWS_WITH_AS(sim.field<walls>().add(flat), doctest::Contains("wall radius"), floe::invalid_argument);
+    flat.shape = floe::field::wall_shape::cone;
+    flat.radius = 1.0;
+    flat.angle = 2.0;
+    CHECK_THROWS_WITH_AS(sim.field<walls>().add(flat), doctest::Contains("cone angle"), floe::invalid_argument);
+}
+
 TEST_CASE("walls: bad walls are refused") {
     walls w;
-    floe::field::plane_wall bad;
+    floe::field::rigid_wall bad;
     CHECK_THROWS_WITH_AS(w.add(bad), doctest::Contains("normal"), floe::invalid_argument);
     bad.normal = {0.0, 1.0, 0.0};
     bad.point[0] = std::nan("");
@@ -233,7 +325,7 @@ TEST_CASE("walls and water: the same bits for any thread count and across a chec
         sim->set_gravity({0.0, -g});
         auto& ws = sim->field<walls>();
         ws.set_law(hertz{{.restitution = 0.5, .friction = 0.1}});
-        floe::field::plane_wall slope;
+        floe::field::rigid_wall slope;
         slope.point = {0.99, -0.1, 0.0}; // the lowest row's last particles reach it at once
         slope.normal = {-1.0, 1.0, 0.0}; // 45 degrees, facing the particles
         slope.material = floe_test::ice<double>();

@@ -1,16 +1,18 @@
 // SPDX-License-Identifier: MIT
 /// @file
-/// `field::walls<Law>`: rigid plane walls (2D: lines, 3D: planes), fixed or moving at a constant
-/// velocity, that touch the particles through the contact law `Law` with the wall as a body of
-/// infinite radius and infinite mass, of its own material. The wall's law is an instance of its
+/// `field::walls<Law>`: rigid walls, fixed or moving at a constant velocity: planes (2D: lines)
+/// and, in 3D, vertical cylinders and cones (upward- or downward-breaking), that touch the
+/// particles through the contact law `Law` with the wall as a body of infinite radius and
+/// infinite mass, of its own material. The wall's law is an instance of its
 /// own, so its friction (mu_s, the structure's) and damping are the structure's, not the ice's.
 ///
-/// A wall is the half-space behind the plane through `point + velocity t` with unit normal
-/// `normal` pointing to the particles' side. Particle i, centre x_i and radius r_i, at signed
-/// distance dist = (x_i - point) . normal from it, touches the wall when delta = r_i - dist > 0
-/// and dist > -r_i (a particle past the plane is behind the wall, not in it). The pair, with
-/// the particle as i and the wall as j:
-///   n = -normal,  a_i = r_i - delta/2 (the contact point x_i + a_i n),  R* = r_i,
+/// A plane wall is the half-space behind the plane through `point + velocity t` with unit normal
+/// `normal` pointing to the particles' side; a cylinder or cone is the solid inside its surface
+/// (`wall_distance` gives the signed distance and the normal N for each shape). Particle i,
+/// centre x_i and radius r_i, at signed distance dist from the surface, touches the wall when
+/// delta = r_i - dist > 0 and dist > -r_i (a particle past the surface is behind the wall, not
+/// in it). The pair, with the particle as i and the wall as j:
+///   n = -N,  a_i = r_i - delta/2 (the contact point x_i + a_i n),  R* = r_i,
 ///   m* = m_i (the wall infinitely heavy; a fixed or driven particle counts its own mass),
 ///   E*, G* from the particle's and the wall's materials (core/material.hpp),
 ///   v_rel = v_wall - v_i - a_i w_i x n,  w_rel = -w_i
@@ -53,13 +55,53 @@
 
 namespace floe::field {
 
-/// A plane wall (see the file comment); 2D uses the first two components.
-struct plane_wall {
-    std::array<double, 3> point{};    ///< a point of the plane at t = 0, m
-    std::array<double, 3> normal{};   ///< towards the particles' side (normalised when added)
+/// The shape of a rigid wall.
+enum class wall_shape : std::uint8_t {
+    plane,    ///< the half-space behind a plane (2D: a line)
+    cylinder, ///< 3D: a vertical cylinder of `radius` about the vertical axis through `point`
+    cone,     ///< 3D: a cone about that axis, `radius` at the height of `point`, its surface at `angle`
+};
+
+/// A rigid wall (see the file comment); 2D uses the first two components.
+struct rigid_wall {
+    std::array<double, 3> point{};    ///< plane: a point of it; cylinder, cone: on the axis (at t = 0), m
+    std::array<double, 3> normal{};   ///< plane: towards the particles' side (normalised when added)
     std::array<double, 3> velocity{}; ///< m/s
     floe::material<double> material{}; ///< the wall's material (E, nu; its density is not used)
+    wall_shape shape = wall_shape::plane;
+    double radius = 0.0;   ///< cylinder: its radius; cone: at the height of `point` (the waterline), m
+    double angle = 0.0;    ///< cone: the surface's slope to the horizontal, rad, in (0, pi/2)
+    bool downward = false; ///< cone: widening upwards, so that it bends the ice down (false: up)
 };
+
+/// Where a particle centre x lies against a wall whose point is now at p: its signed distance
+/// from the surface (positive on the particles' side) and the surface's unit normal there,
+/// pointing to that side. Cylinder: rho = |x - p| across the axis, e = (x - p) / rho across it,
+/// dist = rho - radius, N = e. Cone (upward-breaking: widening downwards): N = sin(a) e +
+/// cos(a) z, dist = (rho - radius) sin(a) + (x - p) . z cos(a); downward-breaking flips the
+/// vertical parts. A centre on the axis has no normal there: dist = +infinity (no contact).
+[[nodiscard]] inline double wall_distance(const rigid_wall& w, const double (&x)[3], const std::array<double, 3>& p,
+                                          int dim, double (&normal)[3]) noexcept {
+    double d[3] = {x[0] - p[0], x[1] - p[1], x[2] - p[2]};
+    if (w.shape == wall_shape::plane) {
+        double dist = 0.0;
+        for (int k = 0; k < dim; ++k) {
+            normal[k] = w.normal[std::size_t(k)];
+            dist += d[k] * normal[k];
+        }
+        return dist;
+    }
+    const double rho = std::sqrt(d[0] * d[0] + d[1] * d[1]);
+    if (!(rho > 0.0)) return std::numeric_limits<double>::infinity();
+    const double ex = d[0] / rho, ey = d[1] / rho;
+    if (w.shape == wall_shape::cylinder) {
+        normal[0] = ex, normal[1] = ey, normal[2] = 0.0;
+        return rho - w.radius;
+    }
+    const double s = std::sin(w.angle), c = w.downward ? -std::cos(w.angle) : std::cos(w.angle);
+    normal[0] = s * ex, normal[1] = s * ey, normal[2] = c;
+    return (rho - w.radius) * s + d[2] * c;
+}
 
 /// The load on one wall, N and N m.
 struct wall_load {
@@ -90,8 +132,10 @@ public:
     void set_law(const Law& law) { law_ = law; }
 
     /// Adds a wall; returns its index. Throws `floe::invalid_argument` for a zero or non-finite
-    /// normal, a non-finite point or velocity, or a bad material.
-    std::size_t add(plane_wall w) {
+    /// normal of a plane, a cylinder or cone without a positive radius, a cone's angle outside
+    /// (0, pi/2), a non-finite point or velocity, or a bad material. (A cylinder or cone in a 2D
+    /// model is refused at its first step.)
+    std::size_t add(rigid_wall w) {
         double len2 = 0.0;
         for (int k = 0; k < 3; ++k) {
             detail::require_finite("wall point", w.point[std::size_t(k)]);
@@ -99,8 +143,13 @@ public:
             detail::require_finite("wall velocity", w.velocity[std::size_t(k)]);
             len2 += w.normal[std::size_t(k)] * w.normal[std::size_t(k)];
         }
-        if (!(len2 > 0.0)) throw invalid_argument("wall normal must not be zero");
-        for (auto& c : w.normal) c /= std::sqrt(len2);
+        if (w.shape == wall_shape::plane) {
+            if (!(len2 > 0.0)) throw invalid_argument("wall normal must not be zero");
+            for (auto& c : w.normal) c /= std::sqrt(len2);
+        } else {
+            detail::require_positive("wall radius", w.radius);
+            if (w.shape == wall_shape::cone) detail::require_in_range("cone angle", w.angle, 1e-6, 1.5707953);
+        }
         w.material.validate();
         walls_.push_back(w);
         loads_.emplace_back();
@@ -109,7 +158,7 @@ public:
         return walls_.size() - 1;
     }
     [[nodiscard]] std::size_t size() const noexcept { return walls_.size(); }
-    [[nodiscard]] const plane_wall& wall(std::size_t w) const noexcept { return walls_[w]; }
+    [[nodiscard]] const rigid_wall& wall(std::size_t w) const noexcept { return walls_[w]; }
     /// The point of wall w at time t.
     [[nodiscard]] std::array<double, 3> point_at(std::size_t w, double t) const noexcept {
         std::array<double, 3> x{};
@@ -130,6 +179,9 @@ public:
         constexpr int H = contact::history_size_of<Law, D, R>;
         stride_ = std::size_t(H + D + R + 1 + (D == 2 ? 1 : 3) + 1);
         n_ = p.size();
+        if constexpr (D == 2)
+            for (const auto& w : walls_)
+                if (w.shape != wall_shape::plane) throw invalid_argument("a cylinder or cone wall needs a 3D model");
         const std::size_t want = walls_.size() * n_ * stride_;
         if (state_.size() != want) state_.assign(want, 0.0);
         now_.resize(walls_.size());
@@ -166,8 +218,9 @@ public:
                 double* const u_last = c_last + R;
                 double* const moment = u_last + 1;
                 double* const touching = moment + M;
-                double dist = 0.0;
-                for (int k = 0; k < D; ++k) dist += (double(p.x(k)[i]) - now_[w][std::size_t(k)]) * wall.normal[std::size_t(k)];
+                double xi[3] = {0.0, 0.0, 0.0}, normal[3] = {0.0, 0.0, 0.0};
+                for (int k = 0; k < D; ++k) xi[k] = double(p.x(k)[i]);
+                const double dist = wall_distance(wall, xi, now_[w], D, normal);
                 const double r = double(rad[i]);
                 const double delta = r - dist;
                 if (!(delta > 0.0) || !(dist > -r)) {
@@ -178,7 +231,7 @@ public:
                     continue;
                 }
                 contact::kinematics<S, D, R> kin;
-                for (int k = 0; k < D; ++k) kin.n[k] = S(-wall.normal[std::size_t(k)]);
+                for (int k = 0; k < D; ++k) kin.n[k] = S(-normal[k]);
                 kin.delta = S(delta);
                 kin.a_i = S(r - 0.5 * delta);
                 kin.a_j = kin.a_i;
@@ -315,7 +368,7 @@ public:
 
 private:
     Law law_{};
-    std::vector<plane_wall> walls_;
+    std::vector<rigid_wall> walls_;
     std::vector<wall_load> loads_;
     std::vector<wall_statistics> stats_;
     // per wall, per particle: the law's history, the force and couple and the stored energy of
