@@ -200,4 +200,15 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
             "-DARGS=--length,8,--max-time,0.3,--json,--quiet" -DEXPECT=0 "-DOUT_MATCH=\"peak_Fx\": " "-DOUT_NOT=\"peak_Fx\": 0,"
             -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
   set_tests_properties(example.ice_structure.short_run PROPERTIES LABELS examples)
+  # V3 (docs/ice-structure.md): a slow drive against 45 and 60 degree slopes, through the first
+  # breaking cycle: the peak load near Croasdale's H_B and the first breaking length near
+  # pi / (4 beta) (measured: 1.09 and 1.00 at 45 degrees on this sheet), in a stated band
+  foreach(angle 45 60)
+    add_test(NAME example.ice_structure.v3_band_${angle}
+      COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_ice_structure>"
+              "-DARGS=--angle,${angle},--speed,0.1,--length,20,--max-time,3,--json,--quiet"
+              "-DBANDS=peak_over_H_B:0.7:1.5,first_breaking_length:4.5:10"
+              -P "${PROJECT_SOURCE_DIR}/tests/examples/json_band.cmake")
+    set_tests_properties(example.ice_structure.v3_band_${angle} PROPERTIES LABELS "examples;validation" TIMEOUT 600)
+  endforeach()
 endif()

@@ -236,7 +236,9 @@ inline int print_report(const report& r, bool json) {
             .add("pieces", r.record.empty() ? std::size_t(0) : r.record.back().pieces)
             .raw("cracks", list)
             .add("mean_breaking_length", mean_l)
+            .add("first_breaking_length", r.cracks.empty() ? std::nan("") : r.cracks.front().breaking_length)
             .add("croasdale_H_B", r.croasdale)
+            .add("peak_over_H_B", r.croasdale > 0 ? r.peak_fx / r.croasdale : std::nan(""))
             .add("breaking_length_theory", r.breaking_length_theory);
         fmt::print("{}\n", j.str());
         return 0;

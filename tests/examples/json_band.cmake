@@ -1,0 +1,23 @@
+# Runs PROGRAM with ARGS (','-separated) and checks that it exits 0 and that each top-level
+# number of the JSON object it prints lies in its band: BANDS is a ','-separated list of
+# key:low:high (a missing or null key fails).
+string(REPLACE "," ";" args "${ARGS}")
+execute_process(COMMAND "${PROGRAM}" ${args} RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT code EQUAL 0)
+  message(FATAL_ERROR "${PROGRAM} ${ARGS}: exit ${code}\n${err}")
+endif()
+string(REPLACE "," ";" bands "${BANDS}")
+foreach(band IN LISTS bands)
+  string(REPLACE ":" ";" parts "${band}")
+  list(GET parts 0 key)
+  list(GET parts 1 low)
+  list(GET parts 2 high)
+  string(JSON value ERROR_VARIABLE missing GET "${out}" "${key}")
+  if(missing OR value STREQUAL "null" OR value STREQUAL "")
+    message(FATAL_ERROR "${PROGRAM} ${ARGS}: no ${key} in\n${out}")
+  endif()
+  if(value LESS low OR value GREATER high)
+    message(FATAL_ERROR "${PROGRAM} ${ARGS}: ${key} = ${value}, outside [${low}, ${high}]\n${out}")
+  endif()
+  message(STATUS "${key} = ${value} in [${low}, ${high}]")
+endforeach()
