@@ -180,7 +180,9 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
                "ice_sinks|--rho-i,1030|would not float" "one_row|--d,0.4|under 2 particle rows"
                "negative_speed|--speed,-0.1|--speed must be positive" "negative_drag|--drag-heave,-1|--drag-heave must not be negative"
                "structure_inside|--gap,-0.05|--gap must not be negative" "bad_dim|--dim,1|--dim must be 2 or 3"
-               "unknown_option|--bogus,1|unknown option --bogus" "nan_thickness|--h-ice,nan|--h-ice must be a finite number")
+               "unknown_option|--bogus,1|unknown option --bogus" "nan_thickness|--h-ice,nan|--h-ice must be a finite number"
+               "sheet_too_big|--length,1e7|this machine has" "tiny_particles|--d,1e-5|this machine has"
+               "short_time_limit|--max-time,0.001|--sample is longer than --max-time")
     string(REPLACE "|" ";" parts "${case}")
     list(GET parts 0 what)
     list(GET parts 1 args)

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "guarded_main.hpp"
+#include "scene_size.hpp"
 #include "specimen_cli.hpp"
 
 #include <floe/io/json.hpp>
@@ -51,6 +52,7 @@ inline std::map<std::string, cli::option> option_table() {
         {"window", {"0.05", "the peak loads are of the load averaged over this window, s (the raw peaks too)"}},
         {"max-time", {"8", "simulated time, s"}},
         {"threads", {"0", "threads for the step (0: every core; results do not depend on it)"}},
+        {"force-size", {"0", "build a sheet that looks too big for this machine's memory", true}},
         {"csv", {"", "write the load record (t, F_x, F_y per unit width, broken bonds, pieces) to this CSV file"}},
         {"break-log", {"", "write every broken bond to this CSV file"}},
         {"json", {"0", "print one JSON object with the results on stdout", true}},
@@ -106,6 +108,20 @@ inline params to_params(const cli::options& o) {
     const double threads = o.num("threads", false, true);
     if (threads != std::floor(threads) || threads > 4096) throw cli::usage_error("--threads must be a whole number");
     p.threads = unsigned(threads);
+    // a mistyped size is refused with its numbers before anything is built
+    if (!o.flag("force-size")) {
+        const double per_row = std::max(2.0, std::round(p.length / p.d));
+        const double through = double(p.dim == 2 ? floe::scene::rows_for_height(p.h_ice, p.d)
+                                                 : floe::scene::layers_for_thickness(p.h_ice, p.d));
+        const double across = p.dim == 2 ? 1.0 : double(floe::scene::rows_for_height(p.width, p.d));
+        run::scene_size s;
+        s.particles = per_row * through * across;
+        s.bonds = s.particles * (p.dim == 2 ? 3.0 : 6.0);
+        s.bytes = s.particles * (p.dim == 3 ? run::bytes_per_particle_3d : run::bytes_per_particle_2d);
+        run::require_fits(s, run::machine_memory(),
+                          fmt::format("--d {:g} with a {:g} m sheet {:g} m thick{}", p.d, p.length, p.h_ice,
+                                      p.dim == 3 ? fmt::format(" and {:g} m wide in 3D", p.width) : ""));
+    }
     return p;
 }
 
