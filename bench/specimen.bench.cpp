@@ -23,6 +23,11 @@
 /// not touch the beam, so the bonds carry only the beam's own small vibration; the work of the
 /// bond loop does not depend on the load).
 ///
+/// `bending_step_fields`: the 2D beam of `bending_step<disk_d, hertz>` in a model that also lists
+/// `field::water` (its line far below the beam) and `field::walls<hertz>` (holding no wall): the
+/// fields run every step and add nothing, so the difference from `bending_step` is what an
+/// unused field costs. A model without fields compiles their code out altogether.
+///
 /// `box_step`: a dense granular box (dense_pack.hpp, walls on, Hertz, dt = 0.2 of the critical
 /// step, as scene.bench.cpp's `scene_step`) with `no_bond` against `parallel_bond` holding no
 /// bond, gravity off against on, velocity Verlet against symplectic Euler. Items are free
@@ -165,25 +170,28 @@ cached_scene<Sim> scene_for(const std::array<std::int64_t, 3>& key, Make&& make,
     return {static_cast<const Sim*>(cache.sim.get()), cache.bonds};
 }
 
-/// The loaded specimen of kind `k` at d = `d_um` micrometres.
-template <class Dim, class Contact>
+/// The loaded specimen of kind `k` at d = `d_um` micrometres; a model with `field::water` has its
+/// water line 1 km below.
+template <class Dim, class Contact, class... Options>
 auto loaded_specimen(kind k, std::int64_t d_um) {
-    using sim_t = floe::simulation<floe::model<Dim, Contact, pbond, verlet>>;
+    using sim_t = floe::simulation<floe::model<Dim, Contact, pbond, verlet, Options...>>;
     return scene_for<sim_t>(
         {std::int64_t(k), d_um, 0},
         [k] { return std::make_unique<sim_t>(specimen_dimension<Dim>(k), make_contact<Contact>(), make_bond<pbond>()); },
         [k, d_um](sim_t& sim) {
+            if constexpr ((std::is_same_v<Options, floe::field::water> || ...))
+                sim.template field<floe::field::water>() = floe::field::water({.level = -1e3});
             const std::size_t bonds = build_test(sim, k, double(d_um) * 1e-6);
             sim.step(warm_up(Dim::dim, sim.particles().size()));
             return bonds;
         });
 }
 
-template <class Dim, class Contact>
+template <class Dim, class Contact, class... Options>
 void specimen_step(benchmark::State& state, kind k) {
-    using sim_t = floe::simulation<floe::model<Dim, Contact, pbond, verlet>>;
+    using sim_t = floe::simulation<floe::model<Dim, Contact, pbond, verlet, Options...>>;
     if (!threads_available<sim_t>(state, state.range(1))) return;
-    const auto scene = loaded_specimen<Dim, Contact>(k, state.range(0));
+    const auto scene = loaded_specimen<Dim, Contact, Options...>(k, state.range(0));
     sim_t sim = *scene.sim;
     const std::size_t bonds = scene.bonds;
     const std::size_t n = sim.particles().size();
@@ -205,6 +213,11 @@ void specimen_step(benchmark::State& state, kind k) {
 template <class Dim, class Contact>
 void bending_step(benchmark::State& state) {
     specimen_step<Dim, Contact>(state, kind::bending);
+}
+
+template <class Dim>
+void bending_step_fields(benchmark::State& state) {
+    specimen_step<Dim, hertz, floe::field::water, floe::field::walls<hertz>>(state, kind::bending);
 }
 
 template <class Dim>
@@ -297,6 +310,7 @@ void specimen_args(benchmark::internal::Benchmark* b, std::initializer_list<std:
 void bending_2d(benchmark::internal::Benchmark* b) { specimen_args(b, {10000, 5000, 2500}); }
 void bending_3d(benchmark::internal::Benchmark* b) { specimen_args(b, {10000, 5000}); }
 void compression_2d(benchmark::internal::Benchmark* b) { specimen_args(b, {2500}); }
+void fields_2d(benchmark::internal::Benchmark* b) { specimen_args(b, {5000, 2500}); }
 
 /// Box sizes and gravity; `largest` is the biggest n.
 void box_args(benchmark::internal::Benchmark* b, std::int64_t largest) {
@@ -322,6 +336,7 @@ BENCHMARK_TEMPLATE(bending_step, sphere_f, hertz)->Apply(bending_3d);
 BENCHMARK_TEMPLATE(compression_step, disk_d)->Apply(compression_2d);
 BENCHMARK_TEMPLATE(compression_step, disk_f)->Apply(compression_2d);
 
+BENCHMARK_TEMPLATE(bending_step_fields, disk_d)->Apply(fields_2d);
 BENCHMARK_TEMPLATE(bending_step, disk_d, no_contact)->Apply(bending_2d);
 BENCHMARK_TEMPLATE(bending_step, sphere_d, no_contact)->Apply(bending_3d);
 
