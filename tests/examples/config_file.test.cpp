@@ -153,7 +153,8 @@ TEST_CASE("config file: errors name the file") {
         CHECK(contains(error_of(R"({"d": null})", path), "\"d\" is null"));
         CHECK(contains(error_of(R"({"d": [0.01]})", path), "\"d\" is an array"));
         CHECK(contains(error_of(R"({"sigma-b": {"value": 1e6}})", path), "\"sigma-b\" is an object"));
-        CHECK(contains(error_of(R"({"d": null})", path), path));
+        const std::string e = error_of(R"({"d": null})", path); // path is set by the call
+        CHECK(contains(e, path));
     }
     SUBCASE("a repeated key") { CHECK(contains(error_of(R"({"d": 0.01, "d": 0.02})", path), "\"d\" appears twice")); }
     SUBCASE("not an option name") {
