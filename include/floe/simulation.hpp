@@ -237,6 +237,7 @@ public:
     void step(std::size_t n = 1) {
         if (!(clock_.dt > 0.0)) throw invalid_argument("time step is not set (call set_time_step first)");
         if (store_.empty()) throw invalid_argument("the scene is empty: add particles before stepping");
+        if constexpr (has_fields) fields_.prepare(store_, clock_.time); // a field refuses here, off the threads
         if (time_step_.recheck_due()) // particles or bonds added since set_time_step: its checks again
             time_step_.recheck(store_, clock_.dt, [this] { return critical_time_step(); });
         if constexpr (tracks_energy)
@@ -262,14 +263,8 @@ public:
     [[nodiscard]] const contact_law& contact() const noexcept { return contact_; }
     [[nodiscard]] const bond_law& bond() const noexcept { return bond_; }
     /// The model's field of type F (concepts/field.hpp): set it up through this reference.
-    template <class F>
-    [[nodiscard]] F& field() noexcept {
-        return fields_.template get<F>();
-    }
-    template <class F>
-    [[nodiscard]] const F& field() const noexcept {
-        return fields_.template get<F>();
-    }
+    template <class F> [[nodiscard]] F& field() noexcept { return fields_.template get<F>(); }
+    template <class F> [[nodiscard]] const F& field() const noexcept { return fields_.template get<F>(); }
     [[nodiscard]] const neighbor_list& neighbors() const noexcept { return contacts_.list; }
     /// Number of touching pairs at the last force evaluation.
     [[nodiscard]] std::size_t contact_count() const noexcept { return touching_; }

@@ -287,6 +287,11 @@ TEST_CASE("walls: a cylinder in a 2D model is refused") {
     sim.field<walls>().add(pile);
     sim.set_time_step(1e-6);
     CHECK_THROWS_WITH_AS(sim.step(1), doctest::Contains("needs a 3D model"), floe::invalid_argument);
+    if (floe_test::has_openmp) { // refused before the threads start, not inside them
+        sim.set_threads(2);
+        CHECK_THROWS_WITH_AS(sim.step(1), doctest::Contains("needs a 3D model"), floe::invalid_argument);
+        sim.set_threads(1);
+    }
     floe::field::rigid_wall flat = pile;
     flat.radius = 0.0;
     CHECK_THROWS_WITH_AS(sim.field<walls>().add(flat), doctest::Contains("wall radius"), floe::invalid_argument);
