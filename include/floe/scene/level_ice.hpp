@@ -130,7 +130,8 @@ struct level_ice {
 };
 
 /// Builds the sheet of `spec` in `sim` (a model with bonds), at its draft, bonded, with its far
-/// end held. Throws `floe::invalid_argument` for bad sizes, a sheet under 2 particle rows
+/// end held. The bonds come from `bond_touching`, which bonds every touching pair in `sim`: build
+/// the sheet before any other bonded body that touches itself. Throws `floe::invalid_argument` for bad sizes, a sheet under 2 particle rows
 /// through its thickness, or ice that does not float (rho_i >= rho_w).
 template <class Sim>
     requires(Sim::has_bonds)
