@@ -55,8 +55,8 @@ TEST_CASE("sim energy ledger: the threads' tallies are folded in thread order an
     l.use_threads(2);
     l.start(5.0, 2.0);
     CHECK(l.started());
-    l.part(0) = {.damping = 0.5, .friction = 0.25, .local = 0.125, .power_in = 1.0};
-    l.part(1) = {.damping = 1.0, .friction = 0.0, .local = 0.0, .power_in = 3.0};
+    l.part(0) = {.damping = 0.5, .friction = 0.25, .local = 0.125, .power_in = 1.0, .field = {}};
+    l.part(1) = {.damping = 1.0, .friction = 0.0, .local = 0.0, .power_in = 3.0, .field = {}};
     l.account(0.5);
     const auto e = l.now([](floe::energy_balance&) {});
     CHECK(e.start == 5.0);

@@ -42,10 +42,10 @@ template <class S>
 /// scratch, about 20 values a pair, stays in L1.
 inline constexpr std::size_t contact_chunk = 128;
 
-/// Scratch of one chunk: the touching pairs found by the first stage, their geometry from the
-/// second, and the law's H history entries. One extra entry, so the last lane pair of an odd
-/// chunk reads defined data.
-template <class S, int D, int H>
+/// Scratch of one chunk: the touching pairs found by the first stage, their geometry and
+/// kinematics from the second, the law's H history entries and the force it returns. One extra
+/// entry, so the last lane pair of an odd chunk reads defined data.
+template <class S, int D, int R, int H, bool Couples>
 struct contact_scratch {
     static constexpr std::size_t n = contact_chunk + 2;
     std::uint32_t slot[n], first[n], second[n];
@@ -57,7 +57,14 @@ struct contact_scratch {
     alignas(16) S delta[n];
     alignas(16) S r_eff[n];
     alignas(16) S m_eff[n];
+    alignas(16) S e_eff[n];
+    alignas(16) S g_eff[n];
+    alignas(16) S v_n[n];
+    alignas(16) S v_t[D][n];
+    alignas(16) S w_rel[R][n];
     alignas(16) S hist[H > 0 ? H : 1][n];
+    alignas(16) S force[D][n];
+    alignas(16) S couple[Couples ? R : 1][n];
 };
 
 /// The law's history of every listed pair, one array per entry, by neighbour-list slot.
@@ -70,9 +77,11 @@ using contact_history =
 ///
 /// Stages over chunks of touching pairs, in list order (so forces add up in the order a single
 /// loop gives): 1. find the touching pairs (and clear the history of the others); 2. their
-/// geometry, two pairs at a time in the lanes of a `pack2`; 3. kinematics, the law's force and
-/// the scatter, two pairs at a time, lane 0 first. The geometry's square root and division run
-/// in a short loop of their own, which keeps many pairs in flight.
+/// geometry and kinematics; 3. the law's force; 4. the torques and the scatter, lane 0 first.
+/// Stages 2 to 4 take two pairs at a time in the lanes of a `pack2`. Each chain of square roots
+/// and divisions (the geometry's; the law's, e.g. Hertz's coefficients, the spring's turn and the
+/// Coulomb cap) runs in a short loop of its own, which keeps several pairs in flight: in one
+/// loop with the gathers and the scatter, the 3D Hertz beam's step took 4 % longer.
 ///
 /// This form covers the rows [row_lo, row_hi) of the list (the pairs whose first particle lies
 /// there) and hands each touching pair's force and torques to `sink` (force_sink.hpp): added to
@@ -110,7 +119,7 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
     for (int c = 0; c < R; ++c) w[c] = p.omega(c).data();
     const P pdt(dt), zero(S(0)), one(S(1)), half(S(0.5));
     std::size_t touching = 0;
-    contact_scratch<S, D, H> sc;
+    contact_scratch<S, D, R, H, couples> sc;
 
     // the energy ledger's tallies (Sink::tracks_energy), kept in lanes through a chunk: nothing
     // at a force evaluation without a step
@@ -129,7 +138,8 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
             for (int c = 0; c < H; ++c) sc.hist[c][m] = sc.hist[c][m - 1];
             sc.dist2[m] = sc.dist2[m - 1];
         }
-        // stage 2: geometry; 1/|d|, 1/(r_i + r_j) and m* = 1/(1/m_i + 1/m_j) from one division
+        // stage 2: geometry and kinematics; 1/|d|, 1/(r_i + r_j) and m* = 1/(1/m_i + 1/m_j)
+        // from one division
         for (std::size_t e = 0; e < m; e += 2) {
             const std::size_t i0 = sc.first[e], i1 = sc.first[e + 1];
             const std::size_t j0 = sc.second[e], j1 = sc.second[e + 1];
@@ -149,31 +159,22 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
                 m_eff = P(effective_mass(im[i0], im[j0], mass[i0], mass[j0]),
                           effective_mass(im[i1], im[j1], mass[i1], mass[j1]));
             }
-            for (int c = 0; c < D; ++c) (P::load(sc.d[c] + e) * inv_dist).store(sc.nrm[c] + e);
+            P nrm[D];
+            for (int c = 0; c < D; ++c) {
+                nrm[c] = P::load(sc.d[c] + e) * inv_dist;
+                nrm[c].store(sc.nrm[c] + e);
+            }
             const P delta = rsum - dist;
+            const P ai = ri - half * delta, aj = rj - half * delta;
             delta.store(sc.delta + e);
-            (ri - half * delta).store(sc.ai + e);
-            (rj - half * delta).store(sc.aj + e);
+            ai.store(sc.ai + e);
+            aj.store(sc.aj + e);
             (ri * rj * inv_rsum).store(sc.r_eff + e);
             m_eff.store(sc.m_eff + e);
-        }
-        // stage 3: kinematics, the law, forces
-        for (std::size_t e = 0; e < m; e += 2) {
-            const bool two = e + 1 < m;
-            const std::size_t k0 = sc.slot[e], k1 = sc.slot[e + 1];
-            const std::size_t i0 = sc.first[e], i1 = sc.first[e + 1];
-            const std::size_t j0 = sc.second[e], j1 = sc.second[e + 1];
-            contact::kinematics<P, D, R> kin;
-            kin.a_i = P::load(sc.ai + e);
-            kin.a_j = P::load(sc.aj + e);
-            kin.delta = P::load(sc.delta + e);
-            kin.dt = pdt;
             const auto& mod0 = mods[std::size_t(mat[i0]) * n_materials + mat[j0]];
             const auto& mod1 = mods[std::size_t(mat[i1]) * n_materials + mat[j1]];
-            kin.props = {P::load(sc.r_eff + e), P::load(sc.m_eff + e), P(mod0.e_eff, mod1.e_eff),
-                         P(mod0.g_eff, mod1.g_eff)};
-            auto& nrm = kin.n;
-            for (int c = 0; c < D; ++c) nrm[c] = P::load(sc.nrm[c] + e);
+            P(mod0.e_eff, mod1.e_eff).store(sc.e_eff + e);
+            P(mod0.g_eff, mod1.g_eff).store(sc.g_eff + e);
 
             // v_rel = dv - u x n with u = a_i w_i + a_j w_j
             P vrel[D];
@@ -182,31 +183,52 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
             for (int c = 0; c < R; ++c) {
                 wi[c] = P::gather(w[c], i0, i1);
                 wj[c] = P::gather(w[c], j0, j1);
-                kin.w_rel[c] = wj[c] - wi[c];
+                (wj[c] - wi[c]).store(sc.w_rel[c] + e);
             }
             if constexpr (D == 2) {
-                const P u = kin.a_i * wi[0] + kin.a_j * wj[0];
+                const P u = ai * wi[0] + aj * wj[0];
                 vrel[0] = vrel[0] + u * nrm[1];
                 vrel[1] = vrel[1] - u * nrm[0];
             } else {
                 P u[3];
-                for (int c = 0; c < 3; ++c) u[c] = kin.a_i * wi[c] + kin.a_j * wj[c];
+                for (int c = 0; c < 3; ++c) u[c] = ai * wi[c] + aj * wj[c];
                 vrel[0] = vrel[0] - (u[1] * nrm[2] - u[2] * nrm[1]);
                 vrel[1] = vrel[1] - (u[2] * nrm[0] - u[0] * nrm[2]);
                 vrel[2] = vrel[2] - (u[0] * nrm[1] - u[1] * nrm[0]);
             }
             P vn = vrel[0] * nrm[0];
             for (int c = 1; c < D; ++c) vn = vn + vrel[c] * nrm[c];
-            kin.v_n = vn;
-            for (int c = 0; c < D; ++c) kin.v_t[c] = vrel[c] - vn * nrm[c];
-
+            vn.store(sc.v_n + e);
+            for (int c = 0; c < D; ++c) (vrel[c] - vn * nrm[c]).store(sc.v_t[c] + e);
+        }
+        // stage 3: the law, in a short body of its own, so that the square roots and divisions
+        // of several pairs are in flight at once
+        for (std::size_t e = 0; e < m; e += 2) {
+            const bool two = e + 1 < m;
+            contact::kinematics<P, D, R> kin;
+            for (int c = 0; c < D; ++c) {
+                kin.n[c] = P::load(sc.nrm[c] + e);
+                kin.v_t[c] = P::load(sc.v_t[c] + e);
+            }
+            for (int c = 0; c < R; ++c) kin.w_rel[c] = P::load(sc.w_rel[c] + e);
+            kin.delta = P::load(sc.delta + e);
+            kin.v_n = P::load(sc.v_n + e);
+            kin.a_i = P::load(sc.ai + e);
+            kin.a_j = P::load(sc.aj + e);
+            kin.props = {P::load(sc.r_eff + e), P::load(sc.m_eff + e), P::load(sc.e_eff + e),
+                         P::load(sc.g_eff + e)};
+            kin.dt = pdt;
             P h[H > 0 ? H : 1];
             for (int c = 0; c < H; ++c) h[c] = P::load(sc.hist[c] + e);
             const contact::contact_force<P, D, R> f = law.force(kin, h);
+            const std::size_t k0 = sc.slot[e], k1 = sc.slot[e + 1];
             for (int c = 0; c < H; ++c) {
                 hist[c][k0] = h[c].lane(0);
                 if (two) hist[c][k1] = h[c].lane(1);
             }
+            for (int c = 0; c < D; ++c) (f.normal * kin.n[c] + f.tangential[c]).store(sc.force[c] + e);
+            if constexpr (couples)
+                for (int c = 0; c < R; ++c) f.couple[c].store(sc.couple[c] + e);
 
             if constexpr (Sink::tracks_energy) {
                 // the normal dashpot: -(F_before + F_now) / 2 . v_n dt; the rest of the force
@@ -216,7 +238,7 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
                 auto& mem = *sink.memory;
                 const P valid(S(1), two ? S(1) : S(0));
                 S* const mem_fd = mem.fd.data();
-                damped = damped - half * (P::gather(mem_fd, k0, k1) + f.damping) * vn * pdt * tally * valid;
+                damped = damped - half * (P::gather(mem_fd, k0, k1) + f.damping) * kin.v_n * pdt * tally * valid;
                 mem_fd[k0] = f.damping.lane(0);
                 if (two) mem_fd[k1] = f.damping.lane(1);
                 P work = zero;
@@ -242,36 +264,45 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
                 slid_off = slid_off + slid;
                 damped = damped + (lost - slid);
             }
-            P fj[D];
-            for (int c = 0; c < D; ++c) fj[c] = f.normal * nrm[c] + f.tangential[c];
+        }
+        // stage 4: torques, and the force and torques to the sink, lane 0 first
+        for (std::size_t e = 0; e < m; e += 2) {
+            const bool two = e + 1 < m;
+            P nrm[D], fj[D];
+            for (int c = 0; c < D; ++c) {
+                nrm[c] = P::load(sc.nrm[c] + e);
+                fj[c] = P::load(sc.force[c] + e);
+            }
+            const P ai = P::load(sc.ai + e), aj = P::load(sc.aj + e);
             // T_i = -a_i (n x F) - C, T_j = -a_j (n x F) + C
             P ti[R], tj[R];
             if constexpr (D == 2) {
                 const P nxf = nrm[0] * fj[1] - nrm[1] * fj[0];
-                ti[0] = kin.a_i * nxf;
-                tj[0] = kin.a_j * nxf;
+                ti[0] = ai * nxf;
+                tj[0] = aj * nxf;
             } else {
                 const P nxf[3] = {nrm[1] * fj[2] - nrm[2] * fj[1], nrm[2] * fj[0] - nrm[0] * fj[2],
                                   nrm[0] * fj[1] - nrm[1] * fj[0]};
                 for (int c = 0; c < 3; ++c) {
-                    ti[c] = kin.a_i * nxf[c];
-                    tj[c] = kin.a_j * nxf[c];
+                    ti[c] = ai * nxf[c];
+                    tj[c] = aj * nxf[c];
                 }
             }
             if constexpr (couples)
                 for (int c = 0; c < R; ++c) {
-                    ti[c] = ti[c] + f.couple[c]; // the sink applies -ti and -tj
-                    tj[c] = tj[c] - f.couple[c];
+                    const P cp = P::load(sc.couple[c] + e);
+                    ti[c] = ti[c] + cp; // the sink applies -ti and -tj
+                    tj[c] = tj[c] - cp;
                 }
-            const std::size_t kk[2] = {k0, k1}, ii[2] = {i0, i1}, jj[2] = {j0, j1};
             for (int l = 0; l < (two ? 2 : 1); ++l) {
+                const std::size_t k = sc.slot[e + std::size_t(l)];
                 S fl[D], til[R], tjl[R];
                 for (int c = 0; c < D; ++c) fl[c] = fj[c].lane(l);
                 for (int c = 0; c < R; ++c) {
                     til[c] = ti[c].lane(l);
                     tjl[c] = tj[c].lane(l);
                 }
-                sink.contact(kk[l], ii[l], jj[l], fl, til, tjl);
+                sink.contact(k, sc.first[e + std::size_t(l)], sc.second[e + std::size_t(l)], fl, til, tjl);
             }
         }
     };
