@@ -25,6 +25,8 @@
 
 #include <floe/measure/energy.hpp>
 #include <floe/measure/gauge.hpp>
+#include <floe/measure/ice_load.hpp>
+#include <floe/measure/ice_sheet.hpp>
 #include <floe/measure/load_curve.hpp>
 #include <floe/measure/specimen_test.hpp>
 #include <floe/scene/bonding.hpp>
