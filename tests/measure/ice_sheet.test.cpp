@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 // measure/ice_sheet.hpp: the pieces of a bond graph against a hand count, and the dominant
-// period of a record against the sine it was made of.
+// period of a record against the sine it was made of, and the ride-up length against particles
+// placed on a slope and a cone.
+#include <floe/core/disk2d.hpp>
+#include <floe/core/sphere3d.hpp>
 #include <floe/measure/ice_sheet.hpp>
 
 #include <doctest/doctest.h>
@@ -47,6 +50,50 @@ TEST_CASE("ice sheet: the dominant period of a record is that of its strongest s
     CHECK(floe::measure::dominant_period(std::vector<double>(100, 3.0), dt) == 0.0);
     CHECK(floe::measure::dominant_period(std::vector<double>{1.0, 2.0}, dt) == 0.0);
     CHECK_THROWS_AS((void)floe::measure::dominant_period(f, -1.0), floe::invalid_argument);
+}
+
+TEST_CASE("ice sheet: the ride-up length is the highest touching contact along the face above the water") {
+    // a 30 degree slope through the origin: u along it, N its normal towards the ice
+    const double a = 30.0 * std::numbers::pi / 180.0, r = 0.05;
+    floe::particle_store<floe::disk2d<double>> p(floe::disk2d<double>{1.0});
+    p.add_material({900.0, 1e9, 0.3});
+    floe::field::rigid_wall slope;
+    slope.normal = {-std::sin(a), std::cos(a), 0.0};
+    const auto put = [&](double s, double off) { // s along the face, the centre off * r from it
+        floe::particle_spec<floe::disk2d<double>> q;
+        q.position = {s * std::cos(a) - off * r * std::sin(a), s * std::sin(a) + off * r * std::cos(a)};
+        q.radius = r;
+        p.add(q);
+    };
+    put(-1.0, 1.0); // under water
+    put(0.5, 0.99); // touching, above
+    put(2.0, 1.0);  // touching, higher: the answer
+    put(3.0, 2.0);  // above the face without touching it
+    CHECK(floe::measure::ride_up_length(p, slope, slope.point) == doctest::Approx(2.0).epsilon(1e-12));
+    // the water line higher up: 2 - h / sin(a) along the face
+    CHECK(floe::measure::ride_up_length(p, slope, slope.point, 0.25) == doctest::Approx(2.0 - 0.25 / std::sin(a)).epsilon(1e-12));
+    // the wall moved 1 m away from the ice: nothing touches
+    CHECK(floe::measure::ride_up_length(p, slope, {1.0, 0.0, 0.0}) == 0.0);
+    // a vertical wall lifts nothing
+    floe::field::rigid_wall wall;
+    wall.normal = {-1.0, 0.0, 0.0};
+    CHECK(floe::measure::ride_up_length(p, wall, {0.0, 0.0, 0.0}) == 0.0);
+
+    // a sphere on an upward-breaking cone, radius 2 m at the waterline, 45 degrees: its contact
+    // point 1 m up the meridian
+    floe::particle_store<floe::sphere3d<double>> q(floe::sphere3d<double>{});
+    q.add_material({900.0, 1e9, 0.3});
+    floe::field::rigid_wall cone;
+    cone.shape = floe::field::wall_shape::cone;
+    cone.radius = 2.0;
+    cone.angle = std::numbers::pi / 4;
+    const double c = std::sqrt(0.5);
+    floe::particle_spec<floe::sphere3d<double>> s;
+    // the contact point at (2 - c, 0, c) on the surface, normal (c, 0, c)
+    s.position = {2.0 - c + r * c, 0.0, c + r * c};
+    s.radius = r;
+    q.add(s);
+    CHECK(floe::measure::ride_up_length(q, cone, cone.point) == doctest::Approx(1.0).epsilon(1e-12));
 }
 
 } // TEST_SUITE

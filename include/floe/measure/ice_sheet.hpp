@@ -3,14 +3,17 @@
 /// What a breaking ice sheet shows: its pieces (the connected components of the graph of intact
 /// bonds, by union-find with path halving), the through-thickness cracks (each time the piece
 /// holding the sheet's far end loses particles to a new piece), and the dominant period of a
-/// load record (the largest peak of its discrete Fourier transform, the mean taken out).
+/// load record (the largest peak of its discrete Fourier transform, the mean taken out), and how
+/// far ice has ridden up a sloping structure.
 #pragma once
 
 #include <floe/core/error.hpp>
+#include <floe/field/walls.hpp>
 #include <floe/store/bond_store.hpp>
 #include <floe/store/particle_store.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -91,6 +94,33 @@ template <class Sim>
         if (p > best) best = p, best_k = k;
     }
     return best_k ? double(n) * dt / double(best_k) : 0.0;
+}
+
+/// How far ice has ridden up a sloping wall above the still water line at height `waterline`:
+/// the largest distance along the face, from the waterline up to the contact point, of the
+/// particles touching the wall (centre within its radius of the surface, to `slack` of the
+/// radius), m; 0 when none touches above the water. `wall_point` is the wall's point now
+/// (field::walls::point_at). Along the face: the contact point's height over the waterline, over
+/// sin(alpha), with cos(alpha) the surface normal's vertical part (a plane, or a cone's meridian).
+/// A vertical face has no ride-up: it returns 0.
+template <class Dim>
+[[nodiscard]] double ride_up_length(const particle_store<Dim>& p, const field::rigid_wall& wall,
+                                    const std::array<double, 3>& wall_point, double waterline = 0.0,
+                                    double slack = 1e-3) {
+    constexpr int D = Dim::dim, up = D - 1;
+    double z = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        double x[3] = {0.0, 0.0, 0.0}, n[3] = {0.0, 0.0, 0.0};
+        for (int k = 0; k < D; ++k) x[k] = double(p.x(k)[i]);
+        const double r = double(p.radius()[i]);
+        const double dist = field::wall_distance(wall, x, wall_point, D, n);
+        if (!(dist < r * (1.0 + slack))) continue;
+        const double sin_a = std::sqrt(std::max(0.0, 1.0 - n[up] * n[up]));
+        if (!(n[up] > 0.0) || !(sin_a > 1e-12)) continue; // a face that does not lift the ice
+        const double height = x[up] - dist * n[up] - waterline; // of the contact point
+        if (height > 0.0) z = std::max(z, height / sin_a);
+    }
+    return z;
 }
 
 } // namespace floe::measure
