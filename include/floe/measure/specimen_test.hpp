@@ -4,7 +4,10 @@
 /// examples, the validation tests and the calibration use, written once.
 ///
 /// Every `sample_interval` seconds of simulated time the load on the driven tool, the tool's
-/// displacement and the specimen gauge are recorded. The run stops when the load has fallen
+/// displacement and the specimen gauge are recorded. The load is the force of the specimen on
+/// the tool along the loading direction: on the pin or the top plate's particles, or with
+/// platens the top platen's wall load (`tool_load`); the displacement is the tool's speed times
+/// the time since the start. The run stops when the load has fallen
 /// below `stop_fraction` of its maximum after bonds started to break (the specimen failed), or
 /// at a limit: `max_time` of simulated time, or the tool travel limit.
 ///
@@ -83,6 +86,33 @@ struct test_outcome {
     // the load at strength_bound, from sigma(P) linear in P (load_curve.hpp)
     const double p_bound = opt.strength_bound / stress(s, 1.0);
     return std::min(cap, peak_travel * p_bound / peak_load);
+}
+
+/// The force of the specimen on the driven tool along y, N: the sum over the pin's or top
+/// plate's particles, or the top platen's load (field::walls) with `plate_kind::platens`.
+template <class Sim>
+[[nodiscard]] double tool_load(const Sim& sim, const scene::specimen& s) {
+    if (s.spec.plates == scene::plate_kind::platens) {
+        if constexpr (scene::has_platen_field<Sim>)
+            return sim.template field<field::walls<typename Sim::contact_law>>().load(s.top_platen).force[1];
+        else
+            throw invalid_argument("a specimen with platens needs a model that lists floe::field::walls");
+    }
+    return group_force(sim.particles(), s.loaded, 1);
+}
+
+/// The reaction of the fixed tool along y, N, positive when it pushes the specimen towards the
+/// driven one: the supports' or bottom plate's particles, or the bottom platen's load. In
+/// quasi-static loading it balances `tool_load` (bending: the supports carry the pin's load).
+template <class Sim>
+[[nodiscard]] double fixed_reaction(const Sim& sim, const scene::specimen& s) {
+    if (s.spec.plates == scene::plate_kind::platens) {
+        if constexpr (scene::has_platen_field<Sim>)
+            return -sim.template field<field::walls<typename Sim::contact_law>>().load(s.bottom_platen).force[1];
+        else
+            throw invalid_argument("a specimen with platens needs a model that lists floe::field::walls");
+    }
+    return -group_force(sim.particles(), s.fixed, 1);
 }
 
 /// What a test run has measured so far: all a resumed run needs besides the simulation (a
@@ -167,7 +197,7 @@ test_outcome run_specimen_test(Sim& sim, const scene::specimen& spec, const test
             out.end = test_end::guard;
             break;
         }
-        const double load = group_force(p, spec.loaded, 1);
+        const double load = tool_load(sim, spec);
         const std::size_t broken = sim.breaks().size();
         state.curve.push_back({sim.time(), speed * (sim.time() - t0), gauge.reading(p), load, broken});
         state.p_max = std::max(state.p_max, load);

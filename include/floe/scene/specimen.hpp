@@ -35,11 +35,23 @@
 /// The bottom plate is fixed, the top plate driven down at constant speed. Plate particles are
 /// not bonded.
 ///
+/// Compression with `plate_kind::platens`: the plates are instead two rigid planes of
+/// `field::walls` (a lab press's platens), of the material `tool_material` names, the bottom one
+/// fixed at the lowest particle's underside (y_min - d/2, facing up), the top one at the
+/// highest particle's top (y_max + d/2, facing down) moving down at `speed`. Each touches the end
+/// particles through the walls' own contact law (R* = r, E* of ice on the platen's material;
+/// its friction is the walls' law's). In 2D and in FCC every end particle touches its platen
+/// with zero overlap at the start; in HCP the B layers stand d sqrt(3)/6 higher, so the top
+/// platen first touches their top rows and the A layers' as it comes down (and the bottom one
+/// the A layers' bottom rows), as an uneven end face does in a press. The model must list
+/// `field::walls<Contact>` with the model's contact law; no particle is added.
+///
 /// `bond_specimen` then bonds every touching pair of specimen particles (never a tool).
 #pragma once
 
 #include <floe/core/error.hpp>
 #include <floe/core/motion.hpp>
+#include <floe/field/walls.hpp>
 #include <floe/neighbor/verlet_list.hpp>
 #include <floe/scene/lattice.hpp>
 #include <floe/store/particle_store.hpp>
@@ -52,12 +64,26 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 namespace floe::scene {
 
 enum class test_kind { bending, compression };
+
+/// The compression test's plates: rows of particles (the paper's) or two flat rigid platens.
+enum class plate_kind : std::uint8_t {
+    particles, ///< one unbonded particle under (over) each end particle, fixed (driven)
+    platens,   ///< two rigid planes of `field::walls` (see the file comment)
+};
+
+/// Whether the model of `Sim` lists `field::walls` with its own contact law, which platens need.
+template <class Sim>
+inline constexpr bool has_platen_field = []<class... F>(std::tuple<F...>*) {
+    return (std::is_same_v<F, field::walls<typename Sim::contact_law>> || ...);
+}(static_cast<typename Sim::model_type::fields*>(nullptr));
 
 /// Geometry and loading of a specimen test, SI units. Each field means the same in both tests;
 /// `span` and `tool_radius` are the bending test's only (compression ignores them). The
@@ -74,6 +100,7 @@ struct specimen_spec {
     std::uint16_t material = 0; ///< specimen material
     std::uint16_t tool_material = 0;
     stacking packing = stacking::hcp; ///< 3D only
+    plate_kind plates = plate_kind::particles; ///< compression only
 
     bool operator==(const specimen_spec&) const = default;
 
@@ -104,6 +131,8 @@ struct specimen_spec {
             throw invalid_argument(std::string(along_name) + " " + m(along) + " is under 4 particle diameters (d = " +
                                    m(d) + "): at least " + m(4 * d));
         if (!bending) return;
+        if (plates != plate_kind::particles)
+            throw invalid_argument("platens are the compression test's plates; bending has a pin and supports");
         floe::detail::require_positive("span", span);
         if (span > width - 2 * d + 1e-9 * width) // a tolerance for round-off in width - 2 d
             throw invalid_argument("span " + m(span) + " puts the supports less than d = " + m(d) +
@@ -203,6 +232,7 @@ struct specimen_shape {
         s.particles += of_kind * (double(s.rows) * double(s.per_row) - shifted);
         s.tool_particles += of_kind * (bending ? 3.0 : sites(0) + sites(s.rows - 1));
     }
+    if (spec.plates == plate_kind::platens) s.tool_particles = 0.0; // walls, not particles
     s.bonds_bound = (dim == 3 ? 6.0 : 3.0) * s.particles;
     return s;
 }
@@ -210,8 +240,11 @@ struct specimen_shape {
 /// What was built: ids, counts and the actual geometry.
 struct specimen {
     specimen_spec spec;
-    std::vector<particle_id> loaded;   ///< pin (bending) or top plate (compression), driven
-    std::vector<particle_id> fixed;    ///< supports or bottom plate
+    std::vector<particle_id> loaded;   ///< pin (bending) or top plate (compression), driven; none with platens
+    std::vector<particle_id> fixed;    ///< supports or bottom plate; none with platens
+    /// Platens: the indices of the bottom (fixed) and top (driven) platen in the model's
+    /// `field::walls`; unused with particle plates.
+    std::size_t bottom_platen = 0, top_platen = 0;
     particle_id first_specimen = 0;    ///< specimen particles have ids [first, first + count)
     std::size_t specimen_particles = 0;
     std::size_t rows = 0, per_row = 0, layers = 1;
@@ -399,7 +432,7 @@ specimen build_specimen(Sim& sim, const specimen_spec& spec) {
             out.loaded.push_back(add(mid, touching(mid, z, +1), z, rt, spec.tool_material, motion::driven, -spec.speed));
             for (double x : {mid - spec.span / 2, mid + spec.span / 2})
                 out.fixed.push_back(add(x, touching(x, z, -1), z, rt, spec.tool_material, motion::fixed, 0.0));
-        } else {
+        } else if (spec.plates == plate_kind::particles) {
             for (const auto& s : sites) {
                 if (s.layer != layer) continue;
                 if (in_edge_row(s, false))
@@ -408,6 +441,23 @@ specimen build_specimen(Sim& sim, const specimen_spec& spec) {
                     out.loaded.push_back(
                         add(s.x, touching(s.x, s.z, +1), s.z, d / 2, spec.tool_material, motion::driven, -spec.speed));
             }
+        }
+    }
+    if (!bending && spec.plates == plate_kind::platens) {
+        if constexpr (has_platen_field<Sim>) {
+            auto& walls = sim.template field<field::walls<typename Sim::contact_law>>();
+            const auto& m = sim.particles().materials().at(spec.tool_material);
+            field::rigid_wall w;
+            w.material = {double(m.density), double(m.youngs_modulus), double(m.poisson)};
+            w.normal[1] = 1.0; // the bottom platen, fixed, facing up
+            w.point[1] = ymin - d / 2;
+            out.bottom_platen = walls.add(w);
+            w.normal[1] = -1.0; // the top one, facing down, at y_max + d/2 now (point_at: point + v t)
+            w.velocity[1] = -spec.speed;
+            w.point[1] = ymax + d / 2 + spec.speed * double(sim.time());
+            out.top_platen = walls.add(w);
+        } else {
+            throw invalid_argument("platens need a model that lists floe::field::walls with the model's contact law");
         }
     }
     return out;
