@@ -182,7 +182,14 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
                "structure_inside|--gap,-0.05|--gap must not be negative" "bad_dim|--dim,1|--dim must be 2 or 3"
                "unknown_option|--bogus,1|unknown option --bogus" "nan_thickness|--h-ice,nan|--h-ice must be a finite number"
                "sheet_too_big|--length,1e7|this machine has" "tiny_particles|--d,1e-5|this machine has"
-               "short_time_limit|--max-time,0.001|--sample is longer than --max-time")
+               "short_time_limit|--max-time,0.001|--sample is longer than --max-time"
+               "missing_restart|--restart,no-such.ckpt|cannot read checkpoint no-such.ckpt"
+               "unwritable_png|--png,${PROJECT_SOURCE_DIR}/README.md/png|--png: cannot create the directory"
+               "unwritable_vtk|--vtk,${PROJECT_SOURCE_DIR}/README.md/vtk|--vtk: cannot create the directory"
+               "unwritable_checkpoint|--checkpoint,${PROJECT_SOURCE_DIR}/README.md/run.ckpt|is not a directory"
+               "zero_every|--every,0|--every must be at least 1"
+               "config_unknown_key|--config,${PROJECT_SOURCE_DIR}/tests/examples/configs/unknown_key.json|unknown option --bogus"
+               "config_invalid|--config,${PROJECT_SOURCE_DIR}/tests/examples/configs/invalid.json|is not valid JSON")
     string(REPLACE "|" ";" parts "${case}")
     list(GET parts 0 what)
     list(GET parts 1 args)
@@ -202,6 +209,42 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
             "-DARGS=--length,8,--max-time,0.3,--json,--quiet" -DEXPECT=0 "-DOUT_MATCH=\"peak_Fx\": " "-DOUT_NOT=\"peak_Fx\": 0,"
             -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
   set_tests_properties(example.ice_structure.short_run PROPERTIES LABELS examples)
+  # --png without gnuplot: one error line before the run
+  add_test(NAME example.ice_structure.png_without_gnuplot
+    COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_ice_structure>"
+            "-DARGS=--length,8,--max-time,0.1,--png,${CMAKE_CURRENT_BINARY_DIR}/ice_no_gnuplot" -DEXPECT=2
+            "-DMATCH=--png: gnuplot not found" -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
+  set_tests_properties(example.ice_structure.png_without_gnuplot PROPERTIES LABELS examples
+    ENVIRONMENT "FLOE_GNUPLOT=/nonexistent/gnuplot")
+  # a run to 0.3 s resumed from its checkpoint to 0.6 s: the numbers, load record and break log
+  # of one run to 0.6 s; --config; foreign and damaged checkpoints refused
+  add_test(NAME example.ice_structure.restart
+    COMMAND "${PROJECT_SOURCE_DIR}/tests/examples/ice_restart.sh" "$<TARGET_FILE:floe_example_ice_structure>"
+            "$<TARGET_FILE:floe_example_three_point_bending>" "${CMAKE_CURRENT_BINARY_DIR}/ice_restart")
+  set_tests_properties(example.ice_structure.restart PROPERTIES LABELS examples TIMEOUT 300)
+  # stopped by SIGINT before the first crack (exit 130) and resumed: the same load record and
+  # break log, byte for byte (the specimen examples' test; the time limit is given anew)
+  add_test(NAME example.ice_structure.restart_after_sigINT
+    COMMAND "${PROJECT_SOURCE_DIR}/tests/examples/restart.sh" "$<TARGET_FILE:floe_example_ice_structure>"
+            "${CMAKE_CURRENT_BINARY_DIR}/restart_ice_structure" INT --length 8 --max-time 0.7)
+  set_tests_properties(example.ice_structure.restart_after_sigINT PROPERTIES LABELS examples TIMEOUT 300
+    ENVIRONMENT "RESUME_OPTIONS=--max-time 0.7")
+  # --vtk and --png (the pictures where gnuplot is found) write their files; a resumed series
+  # goes on with the same last frame
+  find_program(FLOE_GNUPLOT_EXECUTABLE gnuplot)
+  set(ice_pictures "")
+  set(ice_gnuplot "")
+  if(FLOE_GNUPLOT_EXECUTABLE)
+    set(ice_pictures png)
+    set(ice_gnuplot "FLOE_GNUPLOT=${FLOE_GNUPLOT_EXECUTABLE}")
+  else()
+    message(STATUS "floe: gnuplot not found; example.ice_structure.outputs checks the VTK files only")
+  endif()
+  add_test(NAME example.ice_structure.outputs
+    COMMAND "${PROJECT_SOURCE_DIR}/tests/examples/ice_outputs.sh" "$<TARGET_FILE:floe_example_ice_structure>"
+            "${CMAKE_CURRENT_BINARY_DIR}/ice_outputs" ${ice_pictures})
+  set_tests_properties(example.ice_structure.outputs PROPERTIES LABELS examples TIMEOUT 300
+    ENVIRONMENT "${ice_gnuplot}")
   # V3 (docs/ice-structure.md): a slow drive against 45 and 60 degree slopes, through the first
   # breaking cycle: the peak load near Croasdale's H_B and the first breaking length near
   # pi / (4 beta) (measured: 1.09 and 1.00 at 45 degrees on this sheet), in a stated band

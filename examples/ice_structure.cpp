@@ -5,16 +5,16 @@
 /// (docs/ice-structure.md). Prints the peak and mean ice load per unit width against
 /// Croasdale's 2D breaking load, the through-thickness cracks with their breaking lengths
 /// against pi / (4 beta), and the load's dominant period; `--json` prints them as one JSON
-/// object, `--csv FILE` writes the load record. All options and their defaults:
+/// object, `--csv FILE` writes the load record; `--vtk`, `--png`, `--checkpoint`, `--restart`
+/// and `--config` as in the lab-test examples. All options and their defaults:
 /// ice_structure --help
 ///
 /// `break_ice` below is the whole problem: the model, the ice, the water, the structure, the time
-/// step, the run and the measurement. The command line and the printout are in
-/// common/ice_cli.hpp.
+/// step, the run and the measurement. The command line, the outputs a run can write besides its
+/// result (checkpoints, ParaView, pictures) and the printout are in common/ice_cli.hpp.
 #include "common/ice_cli.hpp"
 
 #include <floe/floe.hpp>
-#include <floe/io/break_log.hpp>
 #include <floe/measure/ice_sheet.hpp>
 #include <floe/scene/level_ice.hpp>
 
@@ -27,7 +27,7 @@
 namespace {
 
 template <class Dim>
-ice::report break_ice(const ice::params& in, Dim dim, cli::progress_bar& progress) {
+ice::report break_ice(const ice::params& in, Dim dim, const ice::outputs& out, cli::progress_bar& progress) {
     using S = typename Dim::scalar;
     constexpr int D = Dim::dim, up = D - 1;
     using structure = floe::field::walls<floe::contact::hertz>;
@@ -107,42 +107,56 @@ ice::report break_ice(const ice::params& in, Dim dim, cli::progress_bar& progres
     sim.set_threads(in.threads);
 
     // 6. The run: sample the load per unit width; find the sheet's pieces at each sample and
-    //    log a crack each time the piece with the far end loses a cross-section or more.
+    //    log a crack each time the piece with the far end loses a cross-section or more. The
+    //    recorder resumes a --restart checkpoint (the simulation with its water and walls, and
+    //    this record and crack log so far) and writes checkpoints, ParaView frames and pictures
+    //    as the run goes (common/ice_cli.hpp).
     const double width = [&] {
         if constexpr (D == 2) return double(dim.thickness);
         else return double(sheet.rows) * in.d;
     }();
     const std::size_t per_sample = std::max<std::size_t>(1, std::size_t(std::llround(in.sample / r.dt)));
     const std::size_t cross_section = D == 2 ? sheet.rows : sheet.rows * sheet.layers;
-    std::size_t sheet_size = sheet.count;
+    r.breaking_length_theory = ice::breaking_length(in.rho_w, r.h, in.youngs);
+    ice::structure_lines lines{waterline, in.speed, a, sheet.back, sheet.bottom - 0.5 * r.h, sheet.top + 2.0 * r.h,
+                               2.0 * r.breaking_length_theory,
+                               fmt::format("{:.3g} m of ice{} against a {:g} degree slope at {:g} m/s", r.h,
+                                           D == 3 ? " (3D)" : "", in.angle_deg, in.speed)};
+    auto& h = r.history;
+    h.sheet_size = sheet.count;
+    ice::recorder recorder(sim, h, out, lines, in.d);
     const auto start = std::chrono::steady_clock::now();
-    while (sim.time() < in.max_time && !cli::stop_requested) {
+    while (sim.time() < in.max_time) {
         sim.step(per_sample);
         const auto& load = walls.load(0);
         const auto pieces = floe::measure::find_pieces(sim);
-        r.record.push_back({sim.time(), load.force[0] / width, load.force[std::size_t(up)] / width, sim.breaks().size(),
+        h.record.push_back({sim.time(), load.force[0] / width, load.force[std::size_t(up)] / width, sim.breaks().size(),
                             pieces.count()});
-        if (load.contacts > 0 && r.first_contact < 0.0) r.first_contact = sim.time();
+        if (load.contacts > 0 && h.first_contact < 0.0) h.first_contact = sim.time();
         const auto& p = sim.particles();
         const std::uint32_t main = pieces.piece[p.index_of(sheet.far_end)];
-        if (pieces.size[main] + cross_section <= sheet_size) {
+        if (pieces.size[main] + cross_section <= h.sheet_size) {
             double front = -1e300;
             for (std::size_t i = 0; i < p.size(); ++i)
                 if (pieces.piece[i] == main) front = std::max(front, double(p.x(0)[i] + p.radius()[i]));
             const double contact = walls.point_at(0, sim.time())[0];
-            r.cracks.push_back({sim.time(), front, contact - front, sheet_size - pieces.size[main]});
+            h.cracks.push_back({sim.time(), front, contact - front, h.sheet_size - pieces.size[main]});
         }
-        sheet_size = pieces.size[main];
+        h.sheet_size = pieces.size[main];
         progress(sim.time(), load.force[0] / width, sim.breaks().size());
+        if (!recorder.after_sample()) break; // a stop request: the checkpoint is written
     }
     r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     r.breaks = sim.breaks();
 
-    // 7. The measurement: peak and mean after the first contact, the dominant period, and the
-    //    closed-form references (Croasdale's breaking load, pi / (4 beta)).
+    // 7. The measurement: peak and mean after the first contact, the dominant period, the
+    //    walls' own peaks over every step, and Croasdale's breaking load beside them; then
+    //    what a run that ended writes last (the last frame, pictures, checkpoint).
     ice::analyse(r);
+    r.step_peak_fx = walls.statistics(0).peak[0] / width;
+    r.step_peak_fy = -walls.statistics(0).lowest[std::size_t(up)] / width;
     r.croasdale = ice::croasdale_breaking(a, in.mu_structure, in.sigma_f, in.rho_w, r.h, in.youngs);
-    r.breaking_length_theory = ice::breaking_length(in.rho_w, r.h, in.youngs);
+    recorder.finish(r);
     return r;
 }
 
@@ -151,20 +165,21 @@ ice::report break_ice(const ice::params& in, Dim dim, cli::progress_bar& progres
 int main(int argc, char** argv) {
     return cli::guarded_main([&] {
         cli::options o("ice_structure", ice::option_table());
-        o.parse(argc, argv);
+        o.parse(argc, argv); // after the --restart checkpoint's options and a --config file's
         if (o.flag("help")) {
             o.print_help(argv[0]);
             return 0;
         }
         const ice::params in = ice::to_params(o);
+        const ice::outputs out = ice::to_outputs(o);
         cli::progress_bar bar(!o.flag("quiet") && isatty(fileno(stderr)));
         std::signal(SIGINT, cli::request_stop);
-        const ice::report r = in.dim == 3 ? break_ice(in, floe::sphere3d<double>{}, bar)
-                                              : break_ice(in, floe::disk2d<double>{1.0}, bar);
+        std::signal(SIGTERM, cli::request_stop);
+        const ice::report r = in.dim == 3 ? break_ice(in, floe::sphere3d<double>{}, out, bar)
+                                          : break_ice(in, floe::disk2d<double>{1.0}, out, bar);
         std::signal(SIGINT, SIG_DFL);
+        std::signal(SIGTERM, SIG_DFL);
         bar.done();
-        if (!o.str("csv").empty()) ice::write_csv(o.str("csv"), r);
-        if (!o.str("break-log").empty()) floe::io::write_break_log_csv(o.str("break-log"), r.breaks);
-        return ice::print_report(r, o.flag("json"));
+        return ice::write_and_report(o, r);
     });
 }

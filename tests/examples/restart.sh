@@ -3,6 +3,8 @@
 # curve and break log, byte for byte, as the run that was never stopped; a checkpoint that is
 # truncated, corrupt, or of another scene is refused with exit code 2 and one line.
 #   restart.sh EXAMPLE WORK_DIR SIGNAL [OPTIONS OF THE RUN]
+# $RESUME_OPTIONS (words) go to the resumed run besides --restart: the options a checkpoint does
+# not keep, such as a time limit that ends the run.
 set -euo pipefail
 example="$1"
 work="$2"
@@ -44,7 +46,8 @@ whole_rows=$(wc -l <whole.csv)
 [[ ! -f run.ckpt.tmp ]] || fail "a temporary checkpoint was left behind"
 
 # resumed on one thread: the whole curve and break log, bit for bit
-"${example}" --restart run.ckpt --threads 1 --quiet --csv part.csv --break-log part_breaks.csv >resumed.txt
+read -r -a resume <<<"${RESUME_OPTIONS:-}"
+"${example}" --restart run.ckpt "${resume[@]}" --threads 1 --quiet --csv part.csv --break-log part_breaks.csv >resumed.txt
 cmp whole.csv part.csv || fail "the resumed curve differs from the uninterrupted one"
 cmp whole_breaks.csv part_breaks.csv || fail "the resumed break log differs from the uninterrupted one"
 (($(wc -l <whole_breaks.csv) > 5)) || fail "too few breaks to compare"
