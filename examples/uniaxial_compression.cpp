@@ -2,7 +2,9 @@
 /// @file
 /// Uniaxial compression of a bonded ice block (the ice-beam paper, section 3.1, Fig. 2b): a
 /// block 100 mm wide and 250 mm high of hexagonally packed disks between two plates, the bottom
-/// one fixed, the top one moving down at 2 mm/s until the block breaks. Prints P_max, the
+/// one fixed, the top one moving down at 2 mm/s until the block breaks. The plates are rows of
+/// particles, as in the paper (`--plates particles`, the default), or two flat rigid steel
+/// platens, as in a lab press (`--plates platen`). Prints P_max, the
 /// compressive strength sigma_c = P_max / (b h) and the simulated Young's modulus E_s from the
 /// stress-strain slope; `--json` prints them as one JSON object, `--csv FILE` writes the load
 /// curve. All options and their defaults (paper Table 1): uniaxial_compression --help
@@ -12,6 +14,7 @@
 /// ParaView, pictures) and the printout are in common/ (specimen_cli.hpp, specimen_run.hpp).
 #include "common/specimen_cli.hpp"
 
+#include <floe/field/walls.hpp>
 #include <floe/floe.hpp>
 #include <floe/measure/load_curve.hpp>
 #include <floe/measure/specimen_test.hpp>
@@ -26,10 +29,13 @@ run::report compress(const run::params& in, Dim dim, const run::outputs& out, cl
     using S = typename Dim::scalar;
 
     // 1. The model, chosen at compile time: Hertz-Mindlin contacts, parallel bonds that break,
-    //    velocity Verlet, and the energy ledger (the work of the top plate against what is stored
-    //    and dissipated). The laws take the paper's Table 1 parameters.
+    //    velocity Verlet, rigid walls for the platens (unused with particle plates), and the
+    //    energy ledger (the work of the top plate against what is stored and dissipated). The
+    //    laws take the paper's Table 1 parameters; the platens touch the ice through a Hertz
+    //    law of their own, with the platen friction --platen-mu.
+    using walls = floe::field::walls<floe::contact::hertz>;
     using model = floe::model<Dim, floe::contact::hertz, floe::bond::parallel_bond,
-                              floe::integrate::velocity_verlet, floe::track_energy>;
+                              floe::integrate::velocity_verlet, walls, floe::track_energy>;
     const floe::contact::hertz contact{{.restitution = in.restitution, .friction = in.mu}};
     const floe::bond::parallel_bond bond{{.youngs_modulus = in.e_b,
                                           .stiffness_ratio = in.lambda_ns,
@@ -37,15 +43,17 @@ run::report compress(const run::params& in, Dim dim, const run::outputs& out, cl
                                           .tensile_strength = in.sigma_b,
                                           .shear_strength = in.tau_b}};
     floe::simulation<model> sim{dim, contact, bond};
+    sim.template field<walls>().set_law(in.platen_law());
 
     // 2. The scene: the paper's block at diameter d, with the sizes and speed the options
-    //    change; ice for the block, plates of the same ice unless --tool-E stiffens them (a
-    //    plate is a row of unbonded particles). Every touching pair of block particles is
-    //    bonded; contacts act beside the bonds.
+    //    change; ice for the block. Particle plates (a row of unbonded particles each) are of
+    //    the same ice unless --tool-E stiffens them; platens are steel (E = 200 GPa, nu = 0.3)
+    //    unless --tool-E says otherwise. Every touching pair of block particles is bonded;
+    //    contacts act beside the bonds.
     floe::scene::specimen_spec spec = floe::scene::paper_specimen(floe::scene::test_kind::compression, in.d);
     in.apply_to(spec);
     spec.material = sim.add_material({S(in.rho), S(in.particle_modulus()), S(in.nu)});
-    spec.tool_material = sim.add_material({S(in.rho), S(in.tool_modulus()), S(in.nu)});
+    spec.tool_material = sim.add_material(in.tool_material<S>());
     run::report r;
     r.in = in;
     r.specimen = floe::scene::build_specimen(sim, spec);
@@ -64,8 +72,9 @@ run::report compress(const run::params& in, Dim dim, const run::outputs& out, cl
     sim.set_threads(in.threads);
     sim.set_local_damping(in.local_damping);
 
-    // 4. The run: the top plate moves down, the load on it is sampled, until the load has fallen
-    //    to half its peak after bonds broke, or at the travel limit (measure/specimen_test.hpp).
+    // 4. The run: the top plate moves down, the load on it (on its particles, or the top
+    //    platen's wall load) is sampled, until the load has fallen to half its peak after bonds
+    //    broke, or at the travel limit (measure/specimen_test.hpp).
     //    The recorder resumes a --restart checkpoint and writes checkpoints, ParaView frames
     //    and crack snapshots as the run goes.
     run::recorder recorder(sim, r.specimen, in, out);

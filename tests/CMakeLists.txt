@@ -191,3 +191,30 @@ if(floe_vtk_python)
 else()
   message(STATUS "floe: no Python with the vtk module (Debian: python3-vtk9); io.vtk_readback skipped")
 endif()
+
+# --- The compression example between flat platens --------------------------------
+# uniaxial_compression --plates platen at d = 10 mm, 0.02 m/s (quasi-static, docs/validation.md):
+# the JSON says which plates ran, and sigma_c / sigma_b, E_s from the gauge and from the platen
+# travel lie in a band around what floe measures (4.639, 1.331 and 0.282; particle plates give
+# 4.630, 1.331 and 0.158). The bands are +-4 % on the strength and the gauge modulus (compiler
+# and platform differences in the timing of the breaks), +-10 % on the travel modulus, which
+# the end particles' Hertz indentation sets.
+if(FLOE_BUILD_EXAMPLES)
+  set(floe_platen_args "--d,0.01,--speed,0.02,--sample,1e-5,--plates,platen,--threads,1,--json,--quiet")
+  add_test(NAME example.uniaxial_compression.platen_band
+    COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_uniaxial_compression>"
+            "-DARGS=${floe_platen_args}"
+            "-DBANDS=sigma_c_over_sigma_b:4.45:4.83,E_s_over_E_b:1.28:1.38,E_s_tool:2.54e8:3.1e8,platen_mu:0.0149:0.0151"
+            -P "${CMAKE_CURRENT_SOURCE_DIR}/examples/json_band.cmake")
+  add_test(NAME example.uniaxial_compression.platen_json
+    COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_uniaxial_compression>"
+            "-DARGS=--d,0.02,--speed,0.2,--max-travel,0.0005,--plates,platen,--json,--quiet" -DEXPECT=4
+            "-DOUT_MATCH=\"plates\": \"platen\"" "-DOUT_NOT=\"tool_particles\": 1"
+            -P "${CMAKE_CURRENT_SOURCE_DIR}/examples/expect_exit.cmake")
+  add_test(NAME example.uniaxial_compression.bad_plates
+    COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_uniaxial_compression>"
+            "-DARGS=--plates,steel" -DEXPECT=2 "-DMATCH=--plates must be 'particles' or 'platen'"
+            -P "${CMAKE_CURRENT_SOURCE_DIR}/examples/expect_exit.cmake")
+  set_tests_properties(example.uniaxial_compression.platen_band example.uniaxial_compression.platen_json
+    example.uniaxial_compression.bad_plates PROPERTIES LABELS examples)
+endif()

@@ -91,7 +91,9 @@ public:
             {"thickness", {value(paper.thickness), "thickness b, m"}},
             {"span", {value(paper.span), "support distance l, m (bending)"}},
             {"tool-radius", {value(paper.tool_radius), "pin and support radius, m (bending)"}},
-            {"tool-E", {"0", "Young's modulus of pin, supports, plates, Pa (0: = particle E)"}},
+            {"tool-E", {"0", bend ? "Young's modulus of pin and supports, Pa (0: = particle E)"
+                                  : "Young's modulus of the plates, Pa (0: particle E for particle plates, steel's "
+                                    "200 GPa for platens)"}},
             {"modulus-from", {"gauge", "E_s from 'gauge' (on the specimen) or 'tool' (pin/plate travel)"}},
             {"sample", {"1e-4", "curve sample interval, s of simulated time"}},
             {"stop-drop", {"0.5", "stop when the load falls below this fraction of P_max"}},
@@ -120,6 +122,14 @@ public:
             {"quiet", {"0", "no progress bar", true}},
             {"help", {"0", "this help", true}},
         };
+        if (!bend) {
+            o_["plates"] = {"particles",
+                            "'particles': a row of unbonded particles under and over the block, as in the paper (the "
+                            "default: it reproduces the paper's set-up and numbers); 'platen': two flat rigid steel "
+                            "platens (walls), as in a lab press"};
+            o_["platen-mu"] = {value(run::params{}.platen_mu),
+                               "friction between the block and the platens (default: the paper's contact friction)"};
+        }
         for (const auto& [k, o] : o_) defaults_[k] = o.value;
     }
 
@@ -319,6 +329,12 @@ inline run::params to_params(const options& o) {
     const std::string from = o.str("modulus-from");
     if (from != "gauge" && from != "tool") throw usage_error("--modulus-from must be 'gauge' or 'tool'");
     p.test.modulus_from = from == "gauge" ? floe::measure::deformation::gauge : floe::measure::deformation::tool;
+    if (!bend) {
+        const std::string plates = o.str("plates");
+        if (plates != "particles" && plates != "platen") throw usage_error("--plates must be 'particles' or 'platen'");
+        p.plates = plates == "platen" ? floe::scene::plate_kind::platens : floe::scene::plate_kind::particles;
+        p.platen_mu = o.num("platen-mu", false, true);
+    }
     p.test = p.test_options();
     return p;
 }

@@ -117,6 +117,10 @@ inline std::string to_json(const run::report& r) {
         .add("local_damping", r.in.local_damping)
         .raw("energy", energy_json(r.energy).str())
         .add("error", r.outcome.error);
+    if (!bend) // which plates, and the platens' friction and modulus (null and the plate particles' with particles)
+        j.add("plates", r.in.platens() ? "platen" : "particles")
+            .add("platen_mu", r.in.platens() ? r.in.platen_mu : nan)
+            .add("tool_E", r.in.tool_modulus());
     return j.str();
 }
 
@@ -227,9 +231,13 @@ inline int print_report(const run::report& r, bool json) {
     const bool bend = is_bending(r);
     const auto& res = r.outcome.result;
     const char* sigma = bend ? "sigma_f" : "sigma_c";
-    fmt::print("{} ({}D), d = {} m: {} particles, {} bonds, h = {:.4f} m, h/d = {:.2f}\n",
+    fmt::print("{} ({}D), d = {} m: {} particles, {} bonds, h = {:.4f} m, h/d = {:.2f}{}\n",
                bend ? "three-point bending" : "uniaxial compression", p.dim, p.d, r.specimen.specimen_particles,
-               r.bonds, r.specimen.h, r.specimen.h_over_d);
+               r.bonds, r.specimen.h, r.specimen.h_over_d,
+               bend           ? std::string()
+               : p.platens() ? fmt::format("; flat rigid platens (E = {:g} GPa, mu = {:g})", p.tool_modulus() / 1e9,
+                                           p.platen_mu)
+                              : std::string("; particle plates"));
     fmt::print("dt = {:.3g} s ({}; stable limit {:.3g} s), {} steps, {:.3f} s simulated, {:.1f} s wall on {} thread{}\n",
                r.dt, r.time_step_rule(), r.dt_critical, r.steps, r.simulated, r.wall, r.threads, r.threads == 1 ? "" : "s");
     const std::string breaks =

@@ -10,6 +10,7 @@
 #include "scene_size.hpp"
 #include "snapshots.hpp"
 
+#include <floe/field/walls.hpp>
 #include <floe/floe.hpp>
 #include <floe/io/break_log.hpp>
 #include <floe/io/checkpoint.hpp>
@@ -39,8 +40,14 @@ struct params {
     double d = 0.01;
     double e_b = 1e9, sigma_b = 1e6, tau_b = 0.0, lambda_ns = 2.0, lambda_r = 1.0;
     double e_particle = 0.0; ///< 0: = e_b
-    double e_tool = 0.0;     ///< 0: = particle modulus
+    double e_tool = 0.0;     ///< 0: = particle modulus (pin, supports, plate particles); steel's with platens
     double nu = 0.3, mu = 0.015, rho = 920.0, restitution = 0.3;
+    /// Compression: particle plates (the paper's, the default) or flat rigid platens.
+    floe::scene::plate_kind plates = floe::scene::plate_kind::particles;
+    /// Friction between the specimen and the platens: the paper's contact friction by default.
+    double platen_mu = 0.015;
+    /// The platens' material: structural steel, E = 200 GPa, nu = 0.3 (its density is not used).
+    static constexpr double steel_modulus = 200e9, steel_poisson = 0.3, steel_density = 7850.0;
     std::string dt_rule = "paper"; ///< "paper" (floe::scene::paper_time_step), "auto" or "given"
     double dt = floe::scene::paper_dt; ///< with "given"
     double dt_factor = 0.5;            ///< of the stable step, for "paper" and "auto"
@@ -65,6 +72,7 @@ struct params {
         if (tool_radius != 0.0) spec.tool_radius = tool_radius;
         spec.speed = speed;
         spec.packing = packing;
+        if (kind == floe::scene::test_kind::compression) spec.plates = plates;
     }
 
     /// The paper's specimen dimensions for the test kind where not set.
@@ -86,8 +94,25 @@ struct params {
 
     /// Young's modulus of the specimen particles (contacts), Pa.
     [[nodiscard]] double particle_modulus() const { return e_particle > 0 ? e_particle : e_b; }
-    /// Young's modulus of the pin and supports or the plates, Pa.
-    [[nodiscard]] double tool_modulus() const { return e_tool > 0 ? e_tool : particle_modulus(); }
+    /// Whether the compression test's plates are platens.
+    [[nodiscard]] bool platens() const {
+        return kind == floe::scene::test_kind::compression && plates == floe::scene::plate_kind::platens;
+    }
+    /// Young's modulus of the pin and supports or the plates, Pa: the particles' for particle
+    /// plates (the paper's tools are of the ice), steel's for platens, unless `e_tool` is set.
+    [[nodiscard]] double tool_modulus() const {
+        return e_tool > 0 ? e_tool : platens() ? steel_modulus : particle_modulus();
+    }
+    /// The tools' material (E, nu; density: the ice's, or steel's for platens).
+    template <class S>
+    [[nodiscard]] floe::material<S> tool_material() const {
+        return {S(platens() ? steel_density : rho), S(tool_modulus()), S(platens() ? steel_poisson : nu)};
+    }
+    /// The contact law between the specimen and the platens: the specimen's restitution, the
+    /// platen friction.
+    [[nodiscard]] floe::contact::hertz platen_law() const {
+        return floe::contact::hertz{{.restitution = restitution, .friction = platen_mu}};
+    }
 
     /// The deformation measure E_s is not taken from (the report gives E_s by both).
     [[nodiscard]] floe::measure::deformation other_measure() const {
@@ -314,7 +339,8 @@ private:
 /// (docs/performance-notes.md). `progress(time, load, broken bonds)` after every sample.
 template <class Integ = floe::integrate::velocity_verlet, class Dim, class Progress>
 report run_with(params in, Dim dim, Progress&& progress, const outputs& out = {}) {
-    using model = floe::model<Dim, floe::contact::hertz, floe::bond::parallel_bond, Integ, floe::track_energy>;
+    using walls = floe::field::walls<floe::contact::hertz>; // the platens; empty with particle plates
+    using model = floe::model<Dim, floe::contact::hertz, floe::bond::parallel_bond, Integ, walls, floe::track_energy>;
     using S = typename Dim::scalar;
     in.fill_geometry();
     in.test = in.test_options();
@@ -325,11 +351,12 @@ report run_with(params in, Dim dim, Progress&& progress, const outputs& out = {}
                                           .tensile_strength = in.sigma_b,
                                           .shear_strength = in.tau_b}};
     floe::simulation<model> sim{dim, contact, bond};
+    sim.template field<walls>().set_law(in.platen_law());
 
     auto spec = floe::scene::paper_specimen(in.kind, in.d);
     in.apply_to(spec);
     spec.material = sim.add_material({S(in.rho), S(in.particle_modulus()), S(in.nu)});
-    spec.tool_material = sim.add_material({S(in.rho), S(in.tool_modulus()), S(in.nu)});
+    spec.tool_material = sim.add_material(in.tool_material<S>());
     report r;
     r.in = in;
     r.specimen = floe::scene::build_specimen(sim, spec);
