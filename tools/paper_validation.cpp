@@ -7,6 +7,10 @@
 ///     paper_validation [--out docs] [--speed 0.02] [--quick] [--threads 2]
 ///
 /// --quick leaves out d = 2.5 mm and the 3D runs (minutes instead of the better part of an hour).
+///
+/// The plate study runs the compression test at each d with particle plates and with flat
+/// rigid platens, sampled every 1e-5 s (the cascade at the peak lasts about one sample of the
+/// default 1e-4 s), and tabulates E_s from the gauge and from the plate travel and sigma_c.
 #include "common/calibrate.hpp"
 #include "common/guarded_main.hpp"
 
@@ -38,7 +42,8 @@ struct result {
     std::string study;   ///< which figure or table the run belongs to
     run::params in;
     double h_over_d = 0, e_ratio = 0, f_ratio = 0, e_tool_ratio = 0;
-    std::size_t particles = 0, bonds = 0;
+    double first_break_load = 0; ///< the load at the first broken bond over P_max
+    std::size_t particles = 0, bonds = 0, broken = 0;
     std::uint64_t steps = 0;
     double wall = 0, first_break = 0;
     std::string failure; ///< why the run measured nothing (cli::unmeasured_reason); empty when it did
@@ -67,9 +72,15 @@ std::vector<result> run_all(const std::vector<std::pair<std::string, run::params
             o.e_tool_ratio = r.e_s_tool() / p.e_b;
             o.particles = r.specimen.specimen_particles;
             o.bonds = r.bonds;
+            o.broken = r.broken;
             o.steps = r.steps;
             o.wall = r.wall;
             o.first_break = r.outcome.first_break;
+            for (const auto& c : r.outcome.curve)
+                if (c.broken > 0) {
+                    o.first_break_load = c.load / r.outcome.result.p_max;
+                    break;
+                }
             const std::lock_guard lock(print);
             fmt::print(stderr, "[{}/{}] {} {} {}D d={} E_b={:.3g} sigma_b={:.3g}: E_s/E_b={:.3f} strength/sigma_b={:.3f} ({:.0f} s)\n",
                        k + 1, cases.size(), study, name(p.kind), p.dim, p.d, p.e_b, p.sigma_b, o.e_ratio, o.f_ratio,
@@ -135,6 +146,18 @@ int main(int argc, char** argv) {
         // contacts between bonded particles off
         add("nocontact", test_kind::bending, [&](run::params& p) { p.contact_bonded = false; });
         add("nocontact", test_kind::compression, [&](run::params& p) { p.contact_bonded = false; });
+        // compression between particle plates and between flat rigid platens, finely sampled
+        {
+            std::vector<double> sizes{0.02, 0.01, 0.005};
+            if (!quick) sizes.push_back(0.0025);
+            for (double d : sizes)
+                for (auto plates : {floe::scene::plate_kind::particles, floe::scene::plate_kind::platens})
+                    add("plates", test_kind::compression, [&](run::params& p) {
+                        p.d = d;
+                        p.plates = plates;
+                        p.test.sample_interval = 1e-5;
+                    });
+        }
         // the same specimens as 3D packings of spheres
         if (!quick) {
             add("3d", test_kind::bending, [&](run::params& p) { p.dim = 3; p.d = 0.02; });
@@ -147,6 +170,7 @@ int main(int argc, char** argv) {
         std::map<std::pair<int, double>, const result*> ref; // (kind, d) -> run
         for (const auto& r : results) {
             const bool reference = r.in.e_b == 1e9 && r.in.sigma_b == 1e6 && r.in.dim == 2 && r.in.contact_bonded &&
+                                   r.in.plates == floe::scene::plate_kind::particles &&
                                    r.in.speed == speed && (r.study == "fig6" || r.study == "fig9");
             if (reference) ref[{int(r.in.kind), r.in.d}] = &r;
         }
@@ -174,12 +198,13 @@ int main(int argc, char** argv) {
         {
             std::ofstream csv(dir / "results.csv");
             csv << "study,test,dim,d,h_over_d,E_b,sigma_b,speed,contact_bonded,E_s_over_E_b,strength_over_sigma_b,"
-                   "E_s_tool_over_E_b,particles,bonds,steps,wall_seconds,first_break_s\n";
+                   "E_s_tool_over_E_b,particles,bonds,steps,wall_seconds,first_break_s,plates\n";
             for (const auto& r : results)
-                csv << fmt::format("{},{},{},{},{:.4f},{:.4g},{:.4g},{},{},{:.5f},{:.5f},{:.5f},{},{},{},{:.2f},{:.6f}\n",
+                csv << fmt::format("{},{},{},{},{:.4f},{:.4g},{:.4g},{},{},{:.5f},{:.5f},{:.5f},{},{},{},{:.2f},{:.6f},{}\n",
                                    r.study, name(r.in.kind), r.in.dim, r.in.d, r.h_over_d, r.in.e_b, r.in.sigma_b,
                                    r.in.speed, r.in.contact_bonded ? 1 : 0, r.e_ratio, r.f_ratio, r.e_tool_ratio,
-                                   r.particles, r.bonds, r.steps, r.wall, r.first_break);
+                                   r.particles, r.bonds, r.steps, r.wall, r.first_break,
+                                   r.in.platens() ? "platens" : "particles");
         }
         // series for the plots
         auto series = [&](const std::string& file, auto&& pick, auto&& x, auto&& y) {
@@ -273,6 +298,25 @@ plot 'fig9_compression.dat' u 1:3 w lp pt 5 t 'floe', 4.04 w l dt 2 t 'paper (4.
         }
         md << "\nPaper: bending E_s/E_b converges to 1.5 and sigma_f/sigma_b to 1.55 for h/d > 7.06; compression "
               "sigma_c/sigma_b to 4.04.\n\n";
+
+        // the plate study: particle plates beside flat rigid platens at each d
+        md << "## Compression between particle plates and flat platens\n\n"
+           << "`uniaxial_compression --plates particles` (the paper's plates, the default) and `--plates platen` "
+              "(two rigid steel walls, E = 200 GPa, nu = 0.3, friction 0.015), sampled every 1e-5 s. E_s from the "
+              "gauge and from the plate (platen) travel; P_1 is the load at the first broken bond.\n\n"
+           << "| d (mm) | h/d | plates | E_s/E_b gauge | E_s/E_b travel | sigma_c/sigma_b | P_1/P_max | broken bonds |\n"
+           << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+        {
+            std::vector<const result*> rows;
+            for (const auto& r : results)
+                if (r.study == "plates") rows.push_back(&r);
+            std::stable_sort(rows.begin(), rows.end(), [](const result* a, const result* b) { return a->in.d > b->in.d; });
+            for (const auto* r : rows)
+                md << fmt::format("| {:g} | {:.1f} | {} | {:.3f} | {:.3f} | {:.3f} | {:.2f} | {} |\n", 1000 * r->in.d,
+                                  r->h_over_d, r->in.platens() ? "platens" : "particles", r->e_ratio, r->e_tool_ratio,
+                                  r->f_ratio, r->first_break_load, r->broken);
+        }
+        md << "\n";
 
         md << "## Bond modulus and strength (Figs. 6-8)\n\n![Fig. 6](validation/fig6.png)\n![Fig. 8](validation/fig8.png)\n\n"
            << "| study | test | E_b (GPa) | sigma_b (MPa) | E_s/E_b | strength/sigma_b | strength (MPa) |\n"
