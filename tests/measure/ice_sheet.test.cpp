@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // measure/ice_sheet.hpp: the pieces of a bond graph against a hand count, and the dominant
-// period of a record against the sine it was made of, and the ride-up length against particles
+// period of a record against the sine it was made of, and the ride-up mass against particles
 // placed on a slope and a cone.
 #include <floe/core/disk2d.hpp>
 #include <floe/core/sphere3d.hpp>
@@ -52,7 +52,7 @@ TEST_CASE("ice sheet: the dominant period of a record is that of its strongest s
     CHECK_THROWS_AS((void)floe::measure::dominant_period(f, -1.0), floe::invalid_argument);
 }
 
-TEST_CASE("ice sheet: the ride-up length is the highest touching contact along the face above the water") {
+TEST_CASE("ice sheet: the ride-up mass is that of the particles on the face above the water") {
     // a 30 degree slope through the origin: u along it, N its normal towards the ice
     const double a = 30.0 * std::numbers::pi / 180.0, r = 0.05;
     floe::particle_store<floe::disk2d<double>> p(floe::disk2d<double>{1.0});
@@ -65,22 +65,27 @@ TEST_CASE("ice sheet: the ride-up length is the highest touching contact along t
         q.radius = r;
         p.add(q);
     };
-    put(-1.0, 1.0); // under water
-    put(0.5, 0.99); // touching, above
-    put(2.0, 1.0);  // touching, higher: the answer
-    put(3.0, 2.0);  // above the face without touching it
-    CHECK(floe::measure::ride_up_length(p, slope, slope.point) == doctest::Approx(2.0).epsilon(1e-12));
-    // the water line higher up: 2 - h / sin(a) along the face
-    CHECK(floe::measure::ride_up_length(p, slope, slope.point, 0.25) == doctest::Approx(2.0 - 0.25 / std::sin(a)).epsilon(1e-12));
-    // the wall moved 1 m away from the ice: nothing touches
-    CHECK(floe::measure::ride_up_length(p, slope, {1.0, 0.0, 0.0}) == 0.0);
+    put(-1.0, 1.0); // under water: buoyant, not ridden up
+    put(0.5, 1.0);  // on the face, above the water
+    put(2.0, 1.0);  // higher up
+    put(2.0, 3.0);  // the layer over it, within a band of 4 r
+    put(3.0, 9.0);  // piled far off the face: not counted
+    put(-0.2, 3.0); // above the water within the band, but over the face below the water line
+    const double m = p.mass()[1];
+    REQUIRE(p.x(1)[5] > 0.0);
+    CHECK(floe::measure::ride_up_mass(p, slope, slope.point, 4 * r) == doctest::Approx(3 * m).epsilon(1e-12));
+    CHECK(floe::measure::ride_up_mass(p, slope, slope.point, 2 * r) == doctest::Approx(2 * m).epsilon(1e-12));
+    // the water line above the lower particle's centre
+    CHECK(floe::measure::ride_up_mass(p, slope, slope.point, 2 * r, 0.5) == doctest::Approx(m).epsilon(1e-12));
+    // the wall moved 1 m away from the ice: nothing on it
+    CHECK(floe::measure::ride_up_mass(p, slope, {1.0, 0.0, 0.0}, 4 * r) == 0.0);
     // a vertical wall lifts nothing
     floe::field::rigid_wall wall;
     wall.normal = {-1.0, 0.0, 0.0};
-    CHECK(floe::measure::ride_up_length(p, wall, {0.0, 0.0, 0.0}) == 0.0);
+    CHECK(floe::measure::ride_up_mass(p, wall, {10.0, 0.0, 0.0}, 100.0) == 0.0);
+    CHECK_THROWS_AS((void)floe::measure::ride_up_mass(p, slope, slope.point, -1.0), floe::invalid_argument);
 
-    // a sphere on an upward-breaking cone, radius 2 m at the waterline, 45 degrees: its contact
-    // point 1 m up the meridian
+    // a sphere on an upward-breaking cone, radius 2 m at the waterline, 45 degrees
     floe::particle_store<floe::sphere3d<double>> q(floe::sphere3d<double>{});
     q.add_material({900.0, 1e9, 0.3});
     floe::field::rigid_wall cone;
@@ -89,11 +94,12 @@ TEST_CASE("ice sheet: the ride-up length is the highest touching contact along t
     cone.angle = std::numbers::pi / 4;
     const double c = std::sqrt(0.5);
     floe::particle_spec<floe::sphere3d<double>> s;
-    // the contact point at (2 - c, 0, c) on the surface, normal (c, 0, c)
-    s.position = {2.0 - c + r * c, 0.0, c + r * c};
+    s.position = {2.0 - c + r * c, 0.0, c + r * c}; // on the surface point (2 - c, 0, c), normal (c, 0, c)
     s.radius = r;
     q.add(s);
-    CHECK(floe::measure::ride_up_length(q, cone, cone.point) == doctest::Approx(1.0).epsilon(1e-12));
+    s.position = {2.0 - c + r * c, 0.0, -c}; // under water beside it
+    q.add(s);
+    CHECK(floe::measure::ride_up_mass(q, cone, cone.point, 2 * r) == doctest::Approx(q.mass()[0]).epsilon(1e-12));
 }
 
 } // TEST_SUITE

@@ -3,8 +3,8 @@
 /// What a breaking ice sheet shows: its pieces (the connected components of the graph of intact
 /// bonds, by union-find with path halving), the through-thickness cracks (each time the piece
 /// holding the sheet's far end loses particles to a new piece), and the dominant period of a
-/// load record (the largest peak of its discrete Fourier transform, the mean taken out), and how
-/// far ice has ridden up a sloping structure.
+/// load record (the largest peak of its discrete Fourier transform, the mean taken out), and the
+/// ice that has ridden up a sloping structure.
 #pragma once
 
 #include <floe/core/error.hpp>
@@ -96,31 +96,32 @@ template <class Sim>
     return best_k ? double(n) * dt / double(best_k) : 0.0;
 }
 
-/// How far ice has ridden up a sloping wall above the still water line at height `waterline`:
-/// the largest distance along the face, from the waterline up to the contact point, of the
-/// particles touching the wall (centre within its radius of the surface, to `slack` of the
-/// radius), m; 0 when none touches above the water. `wall_point` is the wall's point now
-/// (field::walls::point_at). Along the face: the contact point's height over the waterline, over
-/// sin(alpha), with cos(alpha) the surface normal's vertical part (a plane, or a cone's meridian).
-/// A vertical face has no ride-up: it returns 0.
+/// The ice that has ridden up a sloping wall: the mass of the particles whose centres lie above
+/// the still water line at height `waterline`, within `band` of the wall's surface (0 <= signed
+/// distance <= band: the layer resting on the face, not the ice piled on it) and over the face
+/// above the water line (their foot on the face, x - dist N, higher than the water line: not the
+/// edge of the sheet still in the water in front of it), kg. Its
+/// weight pushed up the face is the ride-up term of the sloping-structure model,
+/// H_R = xi g m (measure/ice_load.hpp, with rho_i h z the mass per width of a layer z long).
+/// `wall_point` is the wall's point now (field::walls::point_at). Only a face that lifts the
+/// ice counts (its normal points up; a vertical or downward-breaking face gives 0).
 template <class Dim>
-[[nodiscard]] double ride_up_length(const particle_store<Dim>& p, const field::rigid_wall& wall,
-                                    const std::array<double, 3>& wall_point, double waterline = 0.0,
-                                    double slack = 1e-3) {
+[[nodiscard]] double ride_up_mass(const particle_store<Dim>& p, const field::rigid_wall& wall,
+                                  const std::array<double, 3>& wall_point, double band, double waterline = 0.0) {
     constexpr int D = Dim::dim, up = D - 1;
-    double z = 0.0;
+    detail::require_non_negative("band", band);
+    double m = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i) {
         double x[3] = {0.0, 0.0, 0.0}, n[3] = {0.0, 0.0, 0.0};
         for (int k = 0; k < D; ++k) x[k] = double(p.x(k)[i]);
-        const double r = double(p.radius()[i]);
+        if (!(x[up] > waterline)) continue;
         const double dist = field::wall_distance(wall, x, wall_point, D, n);
-        if (!(dist < r * (1.0 + slack))) continue;
-        const double sin_a = std::sqrt(std::max(0.0, 1.0 - n[up] * n[up]));
-        if (!(n[up] > 0.0) || !(sin_a > 1e-12)) continue; // a face that does not lift the ice
-        const double height = x[up] - dist * n[up] - waterline; // of the contact point
-        if (height > 0.0) z = std::max(z, height / sin_a);
+        if (!(dist >= 0.0 && dist <= band)) continue;
+        if (!(n[up] > 0.0) || !(n[up] < 1.0)) continue; // a face that does not lift the ice up a slope
+        if (!(x[up] - dist * n[up] > waterline)) continue; // over the face below the water: the sheet's own edge
+        m += double(p.mass()[i]);
     }
-    return z;
+    return m;
 }
 
 } // namespace floe::measure
