@@ -189,7 +189,12 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
                "unwritable_checkpoint|--checkpoint,${PROJECT_SOURCE_DIR}/README.md/run.ckpt|is not a directory"
                "zero_every|--every,0|--every must be at least 1"
                "config_unknown_key|--config,${PROJECT_SOURCE_DIR}/tests/examples/configs/unknown_key.json|unknown option --bogus"
-               "config_invalid|--config,${PROJECT_SOURCE_DIR}/tests/examples/configs/invalid.json|is not valid JSON")
+               "config_invalid|--config,${PROJECT_SOURCE_DIR}/tests/examples/configs/invalid.json|is not valid JSON"
+               "locked_face|--angle,60,--mu-structure,0.6|locks the face"
+               "bad_structure|--structure,pyramid|--structure must be slope or cone"
+               "cone_in_2d|--structure,cone|--structure cone needs --dim 3"
+               "cone_wider_than_sheet|--structure,cone,--dim,3,--width,1,--cone-diameter,2|is not wider than --cone-diameter"
+               "bad_precision|--precision,half|--precision must be double or float")
     string(REPLACE "|" ";" parts "${case}")
     list(GET parts 0 what)
     list(GET parts 1 args)
@@ -209,6 +214,19 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
             "-DARGS=--length,8,--max-time,0.3,--json,--quiet" -DEXPECT=0 "-DOUT_MATCH=\"peak_Fx\": " "-DOUT_NOT=\"peak_Fx\": 0,"
             -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
   set_tests_properties(example.ice_structure.short_run PROPERTIES LABELS examples)
+  # a 3D sheet against a cone (its whole load in N), and the float build of the scene
+  add_test(NAME example.ice_structure.cone_run
+    COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_ice_structure>"
+            "-DARGS=--dim,3,--structure,cone,--length,2,--width,2,--cone-diameter,1,--max-time,0.2,--threads,1,--json,--quiet"
+            -DEXPECT=0 "-DOUT_MATCH=\"load_unit\": \"N\"" "-DOUT_NOT=\"peak_Fx\": 0,|\"peak_Fx\": null"
+            -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
+  set_tests_properties(example.ice_structure.cone_run PROPERTIES LABELS examples TIMEOUT 300)
+  add_test(NAME example.ice_structure.float_run
+    COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_ice_structure>"
+            "-DARGS=--precision,float,--length,8,--max-time,0.3,--threads,1,--json,--quiet" -DEXPECT=0
+            "-DOUT_MATCH=\"precision\": \"float\"" "-DOUT_NOT=\"peak_Fx\": 0,|\"peak_Fx\": null"
+            -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
+  set_tests_properties(example.ice_structure.float_run PROPERTIES LABELS examples)
   # --png without gnuplot: one error line before the run
   add_test(NAME example.ice_structure.png_without_gnuplot
     COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_ice_structure>"
