@@ -316,7 +316,7 @@ plot 'fig9_compression.dat' u 1:3 w lp pt 5 t 'floe', 4.04 w l dt 2 t 'paper (4.
                                   r->h_over_d, r->in.platens() ? "platens" : "particles", r->e_ratio, r->e_tool_ratio,
                                   r->f_ratio, r->first_break_load, r->broken);
         }
-        md << "\n";
+        md << "\nThe study of these runs, with the platens' friction, is at the end of this page (\"Flat platens\").\n\n";
 
         md << "## Bond modulus and strength (Figs. 6-8)\n\n![Fig. 6](validation/fig6.png)\n![Fig. 8](validation/fig8.png)\n\n"
            << "| study | test | E_b (GPa) | sigma_b (MPa) | E_s/E_b | strength/sigma_b | strength (MPa) |\n"
