@@ -132,14 +132,17 @@ inline void analyse(report& r) {
     std::vector<double> events;
     for (const auto& c : r.history.cracks)
         if (events.empty() || c.t - events.back() > event_gap(r.in)) events.push_back(c.t);
+    // a cycle's peak: of the window averages that hold none of the last event's samples
     std::size_t k = 0;
+    double after = -std::numeric_limits<double>::infinity();
     for (double te : events) {
         cycle c;
         c.t_break = te;
         c.peak = -std::numeric_limits<double>::infinity();
         for (; k < n && t[k] <= te; ++k)
-            if (avg[k] > c.peak) c.peak = avg[k], c.t_peak = t[k], c.ride_up = z[k];
-        if (!std::isfinite(c.peak)) continue; // a crack before the first contact
+            if (t[k] > after && avg[k] > c.peak) c.peak = avg[k], c.t_peak = t[k], c.ride_up = z[k];
+        after = te + r.in.window;
+        if (!std::isfinite(c.peak)) continue; // a crack before the first contact, or right after the last event
         c.theory = r.croasdale + r.ride_up_factor * c.ride_up;
         r.cycles.push_back(c);
     }
