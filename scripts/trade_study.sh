@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates docs/trade-offs.md: builds the trade_study tool (tools/trade_study/) and the test
 # suite (Release), runs the stability-at-the-extremes tests (ctest label `stability`) for their
-# measured values, then the trade study, which appends them as the page's last section.
+# measured values, then the trade study, which appends them as the page's last section, after the
+# level-ice scene's section (docs/trade-offs/ice_structure.md, from scripts/ice_trade_study.py).
 #
 #   scripts/trade_study.sh [--quick] [--build-dir DIR] [other trade_study options]
 #
@@ -50,4 +51,6 @@ log="$("${build}/tests/floe_tests" -ts=stability -s 2>&1)" || {
         /: MESSAGE: / { sub(/^.*: MESSAGE: /, ""); gsub(/\|/, "\\|", $0); print "| " test " | " $0 " |" }'
 } >"${section}"
 
-"${build}/tools/trade_study" --append "${section}" "${args[@]+"${args[@]}"}"
+ice=()
+[[ -f docs/trade-offs/ice_structure.md ]] && ice=(--append docs/trade-offs/ice_structure.md)
+"${build}/tools/trade_study" "${ice[@]+"${ice[@]}"}" --append "${section}" "${args[@]+"${args[@]}"}"

@@ -6,14 +6,9 @@ set -euo pipefail
 bending="$1"
 compression="$2"
 work="$3"
-rm -rf "${work}"
-mkdir -p "${work}"
-cd "${work}"
+. "$(dirname "${BASH_SOURCE[0]}")/work_dir.sh"
+enter_work_dir "${work}"
 
-fail() {
-    echo "FAIL: $*" >&2
-    exit 1
-}
 
 # short runs that end at their time limit (exit 4) with a checkpoint of their last state
 for pair in "bending:${bending}" "compression:${compression}"; do

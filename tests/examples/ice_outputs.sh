@@ -8,14 +8,9 @@ set -euo pipefail
 ice="$1"
 work="$2"
 pictures="${3:-}"
-rm -rf "${work}"
-mkdir -p "${work}"
-cd "${work}"
+. "$(dirname "${BASH_SOURCE[0]}")/work_dir.sh"
+enter_work_dir "${work}"
 
-fail() {
-    echo "FAIL: $*" >&2
-    exit 1
-}
 non_empty() {
     for f in "$@"; do [[ -s ${f} ]] || fail "${f} is missing or empty"; done
 }

@@ -11,14 +11,9 @@ set -euo pipefail
 ice="$1"
 bending="$2"
 work="$3"
-rm -rf "${work}"
-mkdir -p "${work}"
-cd "${work}"
+. "$(dirname "${BASH_SOURCE[0]}")/work_dir.sh"
+enter_work_dir "${work}"
 
-fail() {
-    echo "FAIL: $*" >&2
-    exit 1
-}
 numbers() { sed -E 's/"wall_seconds": [^,]*, //' "$1"; }
 
 # a short sheet, 0.6 s: the slope meets it at 0.11 s, the first crack at 0.13 s

@@ -10,18 +10,13 @@ example="$1"
 work="$2"
 signal="${3:-INT}"
 shift 3
-rm -rf "${work}"
-mkdir -p "${work}"
-cd "${work}"
+. "$(dirname "${BASH_SOURCE[0]}")/work_dir.sh"
+enter_work_dir "${work}"
 # default: d = 10 mm at 20 mm/s, ~40 k steps, a few seconds; bonds break after the stop
 run=("$@")
 ((${#run[@]})) || run=(--d 0.01 --speed 0.02)
 run+=(--quiet)
 
-fail() {
-    echo "FAIL: $*" >&2
-    exit 1
-}
 
 "${example}" "${run[@]}" --threads 1 --csv whole.csv --break-log whole_breaks.csv >whole.txt
 

@@ -1,0 +1,250 @@
+#!/usr/bin/env python3
+"""The speed-accuracy trade-offs of the level-ice scene (docs/trade-offs.md, its section
+"Level ice against a slope").
+
+Runs `ice_structure` on the V3 scene's first breaking cycle (2D, 45 degrees, mu_s 0.1, 20 m of
+0.5 m ice, E = 2 GPa, sigma_f = 0.6 MPa, 0.4 m of slope travel) at a base setting and changes
+one knob at a time: particle size (h/d), time-step factor, drive speed, water drag, and the
+scalar (float against double) where the program offers it. Each run's peak horizontal load
+(over 0.05 s) and first breaking length are compared with a reference: for the time step the
+base at dt factor 0.1; for the particle size the finest size run; for the speed the slowest
+(the quasi-static limit the theory describes); for drag and the scalar the base. CPU time is
+the child process's user + system time.
+
+Writes docs/trade-offs/ice_structure.csv (one row per run), docs/trade-offs/ice_structure.md
+(the section that scripts/trade_study.sh appends to the page) and
+docs/trade-offs/ice_structure.png (error against CPU time).
+
+  scripts/ice_trade_study.py [--build DIR] [--quick] [--reuse | --resume]
+
+--quick leaves out the finest particle size (h/d 14, about 20 minutes on one core); --reuse
+rewrites the section and the plot from the CSV without running anything; --resume keeps the
+CSV's runs and runs only those it lacks (a knob the program did not offer before, such as the
+scalar).
+"""
+import argparse
+import csv
+import json
+import os
+import resource
+import shutil
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+OUT = os.path.join(ROOT, "docs", "trade-offs")
+TRAVEL = 0.4  # m of slope travel per run: the first break comes after about 0.23 m at 0.1 m/s
+BASE = {"d": 0.125, "dt-factor": 0.4, "speed": 0.1, "drag": 1.0, "scalar": "double"}
+
+
+def knob_runs(quick, has_scalar):
+    """(knob, value, settings, reference label) per run; the reference of a knob is one of its runs."""
+    runs = []
+    sizes = [0.125, 0.0625] + ([] if quick else [0.03125])
+    for d in sizes:
+        runs.append(("particle size", f"d = {d:g} m", dict(BASE, d=d)))
+    for f in [0.1, 0.2, 0.4, 0.7, 0.9]:
+        runs.append(("time step", f"dt factor {f:g}", dict(BASE, **{"dt-factor": f})))
+    for v in [0.05, 0.1, 0.2, 0.5]:
+        runs.append(("drive speed", f"{v:g} m/s", dict(BASE, speed=v)))
+    for k in [0.0, 1.0, 2.0]:
+        runs.append(("water drag", f"drag x {k:g}", dict(BASE, drag=k)))
+    if has_scalar:
+        for s in ["double", "float"]:
+            runs.append(("scalar", s, dict(BASE, scalar=s)))
+    return runs
+
+
+REFERENCE = {"particle size": "finest", "time step": "dt factor 0.1", "drive speed": "0.05 m/s",
+             "water drag": "drag x 1", "scalar": "double"}
+
+
+def arguments(s):
+    a = ["--angle", "45", "--speed", f"{s['speed']:g}", "--length", "20", "--d", f"{s['d']:g}",
+         "--dt-factor", f"{s['dt-factor']:g}", "--max-time", f"{TRAVEL / s['speed']:g}",
+         "--drag-form", f"{0.5 * s['drag']:g}", "--drag-skin", f"{5.5e-3 * s['drag']:g}",
+         "--drag-heave", f"{1.0 * s['drag']:g}", "--threads", "1", "--json", "--quiet"]
+    if s["scalar"] != "double":
+        a += ["--precision", s["scalar"]]
+    return a
+
+
+def run(program, s):
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    p = subprocess.run([program] + arguments(s), capture_output=True, text=True)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    row = {"status": "ok", "cpu_s": cpu}
+    if p.returncode != 0:
+        row["status"] = (p.stderr.strip().splitlines() or [f"exit {p.returncode}"])[-1]
+        return row
+    j = json.loads(p.stdout)
+    if j.get("first_breaking_length") is None:
+        row["status"] = "no crack within the travel"
+    for k in ["h_over_d", "particles", "dt", "peak_Fx", "mean_Fx", "croasdale_H_B", "peak_over_H_B",
+              "first_breaking_length", "breaking_length_theory", "broken_bonds"]:
+        row[k] = j.get(k)
+    row["steps"] = round(j["simulated"] / j["dt"])
+    return row
+
+
+FIELDS = ["knob", "value", "d", "dt_factor", "speed", "drag", "scalar", "status", "h_over_d", "particles", "dt",
+          "steps", "cpu_s", "peak_Fx", "mean_Fx", "croasdale_H_B", "peak_over_H_B", "first_breaking_length",
+          "breaking_length_theory", "broken_bonds"]
+
+
+def num(x):
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        return None
+
+
+def pct(a, b):
+    a, b = num(a), num(b)
+    if a is None or b is None or b == 0:
+        return None
+    return 100.0 * (a - b) / b
+
+
+def section(rows):
+    by_knob = {}
+    for r in rows:
+        by_knob.setdefault(r["knob"], []).append(r)
+    base = next(r for r in rows if r["knob"] == "time step" and r["value"] == "dt factor 0.4")
+    out = ["## Level ice against a slope", "",
+           "Generated by `scripts/ice_trade_study.py` (the runs in `docs/trade-offs/ice_structure.csv`); "
+           "rerun it, or `--reuse` to rewrite this section from the CSV. The scene is V3's first breaking "
+           "cycle of docs/ice-structure.md: `ice_structure` in 2D, a 45 degree slope with mu_s 0.1 moving "
+           f"{TRAVEL:g} m into 20 m of 0.5 m ice (E = 2 GPa, sigma_f = 0.6 MPa), one thread. The **base**: "
+           "d = 0.125 m (4 rows, h/d 3.60), dt = 0.4 of the stable step, 0.1 m/s, the default drag, double. "
+           "Each knob changes alone; the measures are the peak horizontal load over 0.05 s (against "
+           "Croasdale's H_B: peak / H_B) and the first breaking length (against pi / (4 beta)), their "
+           "errors against the knob's reference: dt factor 0.1 for the time step, the finest run for the "
+           "particle size, 0.05 m/s for the speed (the quasi-static limit the theory is for), the base for "
+           "drag and the scalar. CPU time is the run's own; the machine is shared, so times carry noise of "
+           "10-30 %.", "",
+           "| knob | value | status | h/d | particles | steps | CPU (s) | speed-up | peak / H_B | error peak | "
+           "first breaking length (m) | error length |",
+           "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    notes = []
+    for knob in ["particle size", "time step", "drive speed", "water drag", "scalar"]:
+        rs = by_knob.get(knob, [])
+        if not rs:
+            continue
+        ref_label = REFERENCE[knob]
+        if ref_label == "finest":
+            ok = [r for r in rs if r["status"] == "ok"]
+            ref = min(ok, key=lambda r: num(r["d"])) if ok else None
+        else:
+            ref = next((r for r in rs if r["value"] == ref_label), None)
+        worst = (0.0, None)
+        for r in rs:
+            tag = r["value"] + (" (reference)" if r is ref else "") + (" (base)" if r["value"] in (
+                "d = 0.125 m", "dt factor 0.4", "0.1 m/s", "drag x 1", "double") else "")
+            ep = pct(r.get("peak_Fx"), ref.get("peak_Fx")) if ref else None
+            el = pct(r.get("first_breaking_length"), ref.get("first_breaking_length")) if ref else None
+            su = num(base["cpu_s"]) / num(r["cpu_s"]) if num(r["cpu_s"]) else None
+            f = lambda x, fmt: "" if num(x) is None else format(num(x), fmt)
+            out.append(f"| {knob} | {tag} | {r['status']} | {f(r.get('h_over_d'), '.2f')} | {r.get('particles') or ''} | "
+                       f"{r.get('steps') or ''} | {f(r['cpu_s'], '.1f')} | {f(su, '.2f')} | {f(r.get('peak_over_H_B'), '.3f')} | "
+                       f"{'' if ep is None else format(ep, '+.1f') + ' %'} | {f(r.get('first_breaking_length'), '.2f')} | "
+                       f"{'' if el is None else format(el, '+.1f') + ' %'} |")
+            if r is not ref and ep is not None and el is not None:
+                e = max(abs(ep), abs(el))
+                if e > worst[0]:
+                    worst = (e, r["value"])
+        if worst[1]:
+            notes.append(f"- {knob}: the largest error against its reference is {worst[0]:.1f} % ({worst[1]}).")
+    out += [""] + notes + ["", "![level ice: error against CPU time](trade-offs/ice_structure.png)", ""]
+    return "\n".join(out) + "\n", by_knob
+
+
+def plot(by_knob):
+    if shutil.which("gnuplot") is None:
+        print("gnuplot not found: docs/trade-offs/ice_structure.png not drawn", file=sys.stderr)
+        return
+    work = tempfile.mkdtemp()
+    series = []
+    for knob, rs in by_knob.items():
+        ref = (min([r for r in rs if r["status"] == "ok"], key=lambda r: num(r["d"]))
+               if REFERENCE[knob] == "finest" else next((r for r in rs if r["value"] == REFERENCE[knob]), None))
+        if ref is None:
+            continue
+        path = os.path.join(work, knob.replace(" ", "_") + ".dat")
+        with open(path, "w") as f:
+            for r in rs:
+                if r is ref or r["status"] != "ok":
+                    continue
+                ep = pct(r["peak_Fx"], ref["peak_Fx"])
+                el = pct(r["first_breaking_length"], ref["first_breaking_length"])
+                e = max(abs(ep), abs(el), 1e-3)
+                f.write(f"{num(r['cpu_s'])} {e} \"{r['value']}\"\n")
+        series.append((path, knob))
+    plots = ", ".join(f"'{p}' using 1:2 with points pt 7 ps 1.3 title '{k}', '{p}' using 1:2:3 with labels "
+                      f"offset 1,0.6 font ',8' notitle" for p, k in series)
+    script = f"""set terminal pngcairo size 900,520 font "sans,11"
+set output "{os.path.join(OUT, 'ice_structure.png')}"
+set logscale xy
+set xlabel "CPU time (s)"
+set ylabel "larger error of peak load and first breaking length (%)"
+set grid
+set key outside right
+plot {plots}, 5 with lines dt 2 lc rgb "gray" title "5 %"
+"""
+    subprocess.run(["gnuplot"], input=script, text=True, check=True)
+    shutil.rmtree(work)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--build", default=os.path.join(ROOT, "build", "release"))
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--reuse", action="store_true")
+    ap.add_argument("--resume", action="store_true")
+    o = ap.parse_args()
+    os.makedirs(OUT, exist_ok=True)
+    csv_path = os.path.join(OUT, "ice_structure.csv")
+    if o.reuse:
+        with open(csv_path) as f:
+            rows = list(csv.DictReader(f))
+    else:
+        program = os.path.join(o.build, "examples", "ice_structure")
+        if not os.access(program, os.X_OK):
+            sys.exit(f"error: {program} not built (cmake --workflow --preset release)")
+        helptext = subprocess.run([program, "--help"], capture_output=True, text=True).stdout
+        rows, done, have = [], {}, {}
+        if o.resume and os.path.exists(csv_path):
+            with open(csv_path) as f:
+                for x in csv.DictReader(f):
+                    have[(x["knob"], x["value"])] = x
+                    s = {"d": float(x["d"]), "dt-factor": float(x["dt_factor"]), "speed": float(x["speed"]),
+                         "drag": float(x["drag"]), "scalar": x["scalar"]}
+                    done.setdefault(tuple(sorted(s.items())), x)
+        for knob, value, s in knob_runs(o.quick, "--precision" in helptext):
+            if (knob, value) in have:
+                rows.append(have[(knob, value)])
+                continue
+            key = tuple(sorted(s.items()))  # the base is one run, listed under every knob
+            if key not in done:
+                print(f"{knob}: {value} ...", file=sys.stderr, flush=True)
+                done[key] = run(program, s)
+            r = dict(done[key])
+            r.update({"knob": knob, "value": value, "d": s["d"], "dt_factor": s["dt-factor"], "speed": s["speed"],
+                      "drag": s["drag"], "scalar": s["scalar"]})
+            rows.append(r)
+            with open(csv_path, "w", newline="") as f:
+                w = csv.DictWriter(f, fieldnames=FIELDS)
+                w.writeheader()
+                for x in rows:
+                    w.writerow({k: x.get(k, "") for k in FIELDS})
+    text, by_knob = section(rows)
+    with open(os.path.join(OUT, "ice_structure.md"), "w") as f:
+        f.write(text)
+    plot(by_knob)
+    print(f"wrote {csv_path}, docs/trade-offs/ice_structure.md and .png", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
