@@ -214,19 +214,19 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
             "-DARGS=--length,8,--max-time,0.3,--json,--quiet" -DEXPECT=0 "-DOUT_MATCH=\"peak_Fx\": " "-DOUT_NOT=\"peak_Fx\": 0,"
             -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
   set_tests_properties(example.ice_structure.short_run PROPERTIES LABELS examples)
-  # a 3D sheet against a cone (its whole load in N), and the float build of the scene
+  # a 3D sheet against a cone (its whole load in N)
   add_test(NAME example.ice_structure.cone_run
     COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_ice_structure>"
             "-DARGS=--dim,3,--structure,cone,--length,2,--width,2,--cone-diameter,1,--max-time,0.2,--threads,1,--json,--quiet"
             -DEXPECT=0 "-DOUT_MATCH=\"load_unit\": \"N\"" "-DOUT_NOT=\"peak_Fx\": 0,|\"peak_Fx\": null"
             -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
   set_tests_properties(example.ice_structure.cone_run PROPERTIES LABELS examples TIMEOUT 300)
-  add_test(NAME example.ice_structure.float_run
+  # float: the slope's step at 0.5 m/s is under 100 coordinate spacings of float 8 m out
+  add_test(NAME example.ice_structure.float_refused
     COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_ice_structure>"
-            "-DARGS=--precision,float,--length,8,--max-time,0.3,--threads,1,--json,--quiet" -DEXPECT=0
-            "-DOUT_MATCH=\"precision\": \"float\"" "-DOUT_NOT=\"peak_Fx\": 0,|\"peak_Fx\": null"
-            -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
-  set_tests_properties(example.ice_structure.float_run PROPERTIES LABELS examples)
+            "-DARGS=--precision,float,--length,8,--max-time,0.3,--threads,1,--quiet" -DEXPECT=2
+            "-DMATCH=under 100 coordinate spacings of float" -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
+  set_tests_properties(example.ice_structure.float_refused PROPERTIES LABELS examples)
   # --png without gnuplot: one error line before the run
   add_test(NAME example.ice_structure.png_without_gnuplot
     COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_ice_structure>"

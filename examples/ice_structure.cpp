@@ -27,6 +27,8 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <limits>
+#include <type_traits>
 #include <unistd.h>
 
 namespace {
@@ -124,6 +126,22 @@ ice::report break_ice(const ice::params& in, Dim dim, const ice::outputs& out, c
     r.dt = in.dt_factor * sim.critical_time_step();
     sim.set_time_step(r.dt);
     sim.set_threads(in.threads);
+    // The structure is a wall, not a driven particle, so the library's resolution check of the
+    // drive (sim/time_step.hpp) does not see it; the same test here: the ice it pushes must move
+    // at least 100 coordinate spacings of the scalar a step, or round-off distorts its motion.
+    if constexpr (std::is_same_v<S, float>) {
+        double far = std::abs(face.point[0]);
+        for (int k = 0; k < D; ++k)
+            for (std::size_t i = 0; i < sim.particles().size(); ++i) far = std::max(far, std::abs(double(sim.particles().x(k)[i])));
+        const float f = float(far);
+        const double spacing = double(std::nextafter(f, std::numeric_limits<float>::infinity()) - f);
+        const double step = in.speed * r.dt;
+        if (step < 100.0 * spacing)
+            throw floe::invalid_argument(fmt::format(
+                "--precision float: the structure moves {:.3g} m a step, under 100 coordinate spacings of float at {:.3g} m "
+                "({:.3g} m): round-off would distort the ice's motion; use double, a faster drive or a larger time step",
+                step, far, spacing));
+    }
 
     // 6. The run: sample the load per unit width; find the sheet's pieces at each sample and
     //    log a crack each time the piece with the far end loses a cross-section or more. The
@@ -155,7 +173,8 @@ ice::report break_ice(const ice::params& in, Dim dim, const ice::outputs& out, c
     ice::structure_lines lines{waterline, in.speed, a, sheet.back, sheet.bottom - 0.5 * r.h, sheet.top + 2.0 * r.h,
                                2.0 * r.breaking_length_theory,
                                fmt::format("{:.3g} m of ice{} against a {:g} degree {} at {:g} m/s", r.h,
-                                           D == 3 ? " (3D)" : "", in.angle_deg, in.cone ? "cone" : "slope", in.speed)};
+                                           D == 3 ? " (3D)" : "", in.angle_deg, in.cone ? "cone" : "slope", in.speed),
+                               in.cone ? "kN" : "kN/m"};
     auto& h = r.history;
     h.sheet_size = sheet.count;
     ice::recorder recorder(sim, h, out, lines, in.d);

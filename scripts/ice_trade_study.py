@@ -145,7 +145,7 @@ def section(rows):
                 "d = 0.125 m", "dt factor 0.4", "0.1 m/s", "drag x 1", "double") else "")
             ep = pct(r.get("peak_Fx"), ref.get("peak_Fx")) if ref else None
             el = pct(r.get("first_breaking_length"), ref.get("first_breaking_length")) if ref else None
-            su = num(base["cpu_s"]) / num(r["cpu_s"]) if num(r["cpu_s"]) else None
+            su = num(base["cpu_s"]) / num(r["cpu_s"]) if r["status"] == "ok" and num(r["cpu_s"]) else None
             f = lambda x, fmt: "" if num(x) is None else format(num(x), fmt)
             out.append(f"| {knob} | {tag} | {r['status']} | {f(r.get('h_over_d'), '.2f')} | {r.get('particles') or ''} | "
                        f"{r.get('steps') or ''} | {f(r['cpu_s'], '.1f')} | {f(su, '.2f')} | {f(r.get('peak_over_H_B'), '.3f')} | "
@@ -172,15 +172,18 @@ def plot(by_knob):
                if REFERENCE[knob] == "finest" else next((r for r in rs if r["value"] == REFERENCE[knob]), None))
         if ref is None:
             continue
+        points = []
+        for r in rs:
+            if r is ref or r["status"] != "ok":
+                continue
+            ep = pct(r["peak_Fx"], ref["peak_Fx"])
+            el = pct(r["first_breaking_length"], ref["first_breaking_length"])
+            points.append(f"{num(r['cpu_s'])} {max(abs(ep), abs(el), 1e-3)} \"{r['value']}\"\n")
+        if not points:  # a knob whose other runs were refused: nothing to draw
+            continue
         path = os.path.join(work, knob.replace(" ", "_") + ".dat")
         with open(path, "w") as f:
-            for r in rs:
-                if r is ref or r["status"] != "ok":
-                    continue
-                ep = pct(r["peak_Fx"], ref["peak_Fx"])
-                el = pct(r["first_breaking_length"], ref["first_breaking_length"])
-                e = max(abs(ep), abs(el), 1e-3)
-                f.write(f"{num(r['cpu_s'])} {e} \"{r['value']}\"\n")
+            f.writelines(points)
         series.append((path, knob))
     plots = ", ".join(f"'{p}' using 1:2 with points pt 7 ps 1.3 title '{k}', '{p}' using 1:2:3 with labels "
                       f"offset 1,0.6 font ',8' notitle" for p, k in series)

@@ -10,7 +10,7 @@
 
 #include "guarded_main.hpp"
 #include "scene_size.hpp"
-#include "snapshots.hpp"
+#include "gnuplot.hpp"
 #include "specimen_cli.hpp"
 
 #include <floe/scene/lattice.hpp>
@@ -41,7 +41,8 @@ inline std::map<std::string, cli::option> option_table() {
         {"structure", {"slope", "slope: a plane face at --angle across the sheet; cone (3D): an upward-breaking cone at "
                                 "--angle, --cone-diameter at the water line, on the sheet's centre line"}},
         {"cone-diameter", {"2", "the cone's diameter at the water line, m (--structure cone)"}},
-        {"precision", {"double", "the scalar of the particles and the force loops: double or float"}},
+        {"precision", {"double", "the scalar of the particles and the force loops: double or float (refused where the "
+                                 "structure's step is under 100 coordinate spacings of float)"}},
         {"mu-structure", {"0.1", "ice-structure friction mu_s"}},
         {"mu", {"0.1", "ice-ice friction"}},
         {"e", {"0.3", "coefficient of restitution (ice-ice and ice-structure)"}},

@@ -34,6 +34,7 @@ namespace ice {
 struct structure_lines {
     double x0 = 0, speed = 0, angle = 0, back = 0, low = 0, high = 0, detail = 0;
     std::string title; ///< the run, above each picture
+    std::string load_unit = "kN/m"; ///< of F_x in the pictures' titles (a cone's whole load: kN)
 };
 
 /// The sheet now as DIR/TAG_sxx.png (snap::render): the particles coloured by sigma_xx (the
@@ -194,8 +195,8 @@ private:
     void snapshot(const std::string& tag) {
         const double fx = h_.record.empty() ? 0.0 : h_.record.back().fx;
         write_sheet_snapshot(sim_, lines_, d_, out_.png_dir, tag,
-                             fmt::format("{}: {}, t = {:.3f} s, F_x = {:.3g} kN/m, {} broken bonds", lines_.title, tag,
-                                         sim_.time(), fx / 1000, sim_.breaks().size()));
+                             fmt::format("{}: {}, t = {:.3f} s, F_x = {:.3g} {}, {} broken bonds", lines_.title, tag,
+                                         sim_.time(), fx / 1000, lines_.load_unit, sim_.breaks().size()));
     }
     void save(const std::string& path) {
         floe::io::save_checkpoint(path, floe::io::checkpoint_note{out_.note}, sim_, h_);
