@@ -14,7 +14,7 @@
 /// Checks: every PNG starts with the PNG signature and its IHDR is at least 600 x 600 px; every
 /// TAG.dat has one row per drawn particle, every TAG_breaks.dat one row per broken bond at that
 /// moment; load_curve.dat has one row per sample and one per mark. Exit 0 when all hold.
-#include "common/snapshots.hpp"
+#include "common/specimen_snapshots.hpp"
 
 #include <floe/floe.hpp>
 

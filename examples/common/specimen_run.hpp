@@ -8,7 +8,7 @@
 #pragma once
 
 #include "scene_size.hpp"
-#include "snapshots.hpp"
+#include "specimen_snapshots.hpp"
 
 #include <floe/field/walls.hpp>
 #include <floe/floe.hpp>
