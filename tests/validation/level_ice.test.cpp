@@ -18,6 +18,9 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdlib>
+#include <fstream>
+#include <string>
 #include <numbers>
 #include <vector>
 
@@ -136,6 +139,14 @@ TEST_CASE("level ice V1: a point load at the free end deflects the sheet as Hete
     for (double bx : {0.5, 1.0, 2.0})
         CHECK(s.w(s.x_load - bx / beta) / w0 == doctest::Approx(std::exp(-bx) * std::cos(bx)).epsilon(0.05).scale(0.05));
     CHECK(k == doctest::Approx(rho_w * g * b).epsilon(0.02)); // the lattice's k is near the continuum's
+    // the whole profile for docs/ice-structure.md's plot (scripts/ice-ladder-plot.sh sets the directory)
+    if (const char* dir = std::getenv("FLOE_LADDER_DIR")) {
+        std::ofstream out(std::string(dir) + "/v1_profile.csv");
+        REQUIRE(out);
+        out << "beta_x,w_over_w0,hetenyi\n";
+        for (double bx = 0.0; bx <= 5.0; bx += d * beta)
+            out << bx << ',' << s.w(s.x_load - bx / beta) / w0 << ',' << std::exp(-bx) * std::cos(bx) << '\n';
+    }
 }
 
 TEST_CASE("level ice V1: a point load in the middle deflects the sheet by P beta / (2 k)") {
