@@ -6,6 +6,7 @@
 
 #include "ice_cli.hpp"
 
+#include <floe/core/simd.hpp>
 #include <floe/io/json.hpp>
 #include <floe/measure/ice_load.hpp>
 #include <floe/measure/ice_sheet.hpp>
@@ -217,6 +218,8 @@ inline int print_report(const report& r, bool json) {
             .add("dt", r.dt)
             .add("simulated", record.empty() ? 0.0 : record.back().t)
             .add("wall_seconds", r.wall)
+            .add("simd", floe::simd_level)
+            .add("simd_lanes_double", floe::simd_lanes<double>)
             .add("window", r.in.window)
             .add("peak_Fx", r.peak_fx)
             .add("raw_peak_Fx", r.raw_peak_fx)

@@ -7,6 +7,7 @@
 #include "guarded_main.hpp"
 #include "specimen_run.hpp"
 
+#include <floe/core/simd.hpp>
 #include <floe/io/json.hpp>
 #include <floe/measure/load_curve.hpp>
 
@@ -93,6 +94,8 @@ inline std::string to_json(const run::report& r) {
         .add("simulated_seconds", r.simulated)
         .add("wall_seconds", r.wall)
         .add("threads", r.threads)
+        .add("simd", floe::simd_level)
+        .add("simd_lanes_double", floe::simd_lanes<double>)
         .add("failed", failed)
         .add("end", end_name(r.outcome.end))
         .add("tool_travel", r.outcome.curve.empty() ? 0.0 : r.outcome.curve.back().deflection)
@@ -238,8 +241,10 @@ inline int print_report(const run::report& r, bool json) {
                : p.platens() ? fmt::format("; flat rigid platens (E = {:g} GPa, mu = {:g})", p.tool_modulus() / 1e9,
                                            p.platen_mu)
                               : std::string("; particle plates"));
-    fmt::print("dt = {:.3g} s ({}; stable limit {:.3g} s), {} steps, {:.3f} s simulated, {:.1f} s wall on {} thread{}\n",
-               r.dt, r.time_step_rule(), r.dt_critical, r.steps, r.simulated, r.wall, r.threads, r.threads == 1 ? "" : "s");
+    fmt::print("dt = {:.3g} s ({}; stable limit {:.3g} s), {} steps, {:.3f} s simulated, {:.1f} s wall on {} thread{} "
+               "({}, {} doubles a lane pack)\n",
+               r.dt, r.time_step_rule(), r.dt_critical, r.steps, r.simulated, r.wall, r.threads, r.threads == 1 ? "" : "s",
+               floe::simd_level, floe::simd_lanes<double>);
     const std::string breaks =
         r.broken == 0 ? std::string("no bond broke")
                       : fmt::format("broken bonds: {} ({} in tension, {} in shear), first at t = {:.4f} s", r.broken,
