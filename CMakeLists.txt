@@ -83,6 +83,19 @@ add_library(floe::floe ALIAS floe_floe)
 set_target_properties(floe_floe PROPERTIES EXPORT_NAME floe)
 target_link_libraries(floe_floe INTERFACE floe_core floe_io)
 
+# --- SIMD level --------------------------------------------------------------
+# FLOE_SIMD (auto, sse2, avx2, avx512; cmake/simd.cmake) picks the target
+# flags of floe's own programs. floe::floe and floe::core add none: a consumer
+# compiles for whatever its own flags say. floe::native is the opt-in for
+# consumers: it adds the flags of the level this build chose (installed with
+# them, so an installed floe::native keeps the level of the machine floe was
+# configured on). Link it beside floe::floe.
+include(cmake/simd.cmake)
+add_library(floe_native INTERFACE)
+add_library(floe::native ALIAS floe_native)
+set_target_properties(floe_native PROPERTIES EXPORT_NAME native)
+target_compile_options(floe_native INTERFACE ${FLOE_SIMD_FLAGS})
+
 # --- Warnings for floe's own translation units -----------------------------
 # Kept off floe::floe so consumers never inherit our warning flags; this target
 # is not installed or exported.
@@ -114,6 +127,13 @@ if(FLOE_BUILD_TESTS OR FLOE_BUILD_EXAMPLES OR FLOE_BUILD_TOOLS OR FLOE_BUILD_BEN
       message(STATUS "floe: OpenMP not found; examples, tests and benchmarks run on one thread")
     endif()
   endif()
+endif()
+
+# The SIMD flags for floe's own executables (examples, tools, tests,
+# benchmarks): those of floe::native. Not installed or exported.
+if(FLOE_BUILD_TESTS OR FLOE_BUILD_EXAMPLES OR FLOE_BUILD_TOOLS OR FLOE_BUILD_BENCH)
+  add_library(floe_dev_simd INTERFACE)
+  target_link_libraries(floe_dev_simd INTERFACE floe_native)
 endif()
 
 # --- Install / package -------------------------------------------------------

@@ -12,7 +12,7 @@ endif()
 # All benchmarks in one binary; benchmark_main supplies main().
 add_executable(floe_bench ${floe_bench_sources})
 target_link_libraries(floe_bench PRIVATE
-  floe::floe floe_warnings floe_dev_openmp benchmark::benchmark benchmark::benchmark_main)
+  floe::floe floe_warnings floe_dev_openmp floe_dev_simd benchmark::benchmark benchmark::benchmark_main)
 set_target_properties(floe_bench PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bench")
 

@@ -16,7 +16,9 @@ install(DIRECTORY "${PROJECT_SOURCE_DIR}/include/"
 
 # One export file per package component, so that floeConfig.cmake loads the
 # fmt-linked targets (floe::io, floe::floe) only when fmt is wanted.
-install(TARGETS floe_core EXPORT floeCoreTargets)
+# floe::native (compile options alone) goes with core, so that
+# find_package(floe COMPONENTS core) has it too.
+install(TARGETS floe_core floe_native EXPORT floeCoreTargets)
 install(TARGETS floe_io floe_floe EXPORT floeIoTargets)
 
 foreach(export_set IN ITEMS floeCoreTargets floeIoTargets)

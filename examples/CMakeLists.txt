@@ -6,7 +6,7 @@ file(GLOB floe_example_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.
 foreach(source IN LISTS floe_example_sources)
   get_filename_component(name "${source}" NAME_WLE)
   add_executable(floe_example_${name} "${source}")
-  target_link_libraries(floe_example_${name} PRIVATE floe::floe floe_warnings floe_dev_openmp)
+  target_link_libraries(floe_example_${name} PRIVATE floe::floe floe_warnings floe_dev_openmp floe_dev_simd)
   set_target_properties(floe_example_${name} PROPERTIES
     OUTPUT_NAME "${name}"
     RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/examples")

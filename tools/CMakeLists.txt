@@ -6,11 +6,12 @@ find_package(Threads REQUIRED)
 # nlohmann_json: examples/common/config_file.hpp, which the specimen helpers include
 find_package(nlohmann_json 3 REQUIRED)
 
-# floe_warnings and floe_dev_openmp exist where the tests, examples or benchmarks are built.
+# floe_warnings, floe_dev_openmp and floe_dev_simd exist where the tests, examples or benchmarks are built.
 function(floe_add_tool name)
   add_executable(floe_tool_${name} ${ARGN})
   target_include_directories(floe_tool_${name} PRIVATE "${PROJECT_SOURCE_DIR}/examples")
-  target_link_libraries(floe_tool_${name} PRIVATE floe::floe "$<TARGET_NAME_IF_EXISTS:floe_warnings>")
+  target_link_libraries(floe_tool_${name} PRIVATE floe::floe "$<TARGET_NAME_IF_EXISTS:floe_warnings>"
+    "$<TARGET_NAME_IF_EXISTS:floe_dev_simd>")
   set_target_properties(floe_tool_${name} PROPERTIES
     OUTPUT_NAME "${name}"
     RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/tools")
