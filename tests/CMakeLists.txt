@@ -20,7 +20,7 @@ list(REMOVE_DUPLICATES floe_test_sources)
 if(floe_test_sources)
   add_library(floe_doctest_main OBJECT main.cpp)
   target_compile_features(floe_doctest_main PRIVATE cxx_std_20)
-  target_link_libraries(floe_doctest_main PRIVATE doctest::doctest floe_warnings)
+  target_link_libraries(floe_doctest_main PRIVATE doctest::doctest floe_warnings floe_dev_simd)
 
   add_executable(floe_tests ${floe_test_sources})
   # The layout of the simulation as a translation unit without OpenMP sees it, which
@@ -30,7 +30,7 @@ if(floe_test_sources)
     set_source_files_properties(sim/no_openmp.cpp PROPERTIES COMPILE_OPTIONS "-fno-openmp")
   endif()
   target_link_libraries(floe_tests PRIVATE
-    floe_doctest_main floe::floe doctest::doctest floe_warnings floe_dev_openmp
+    floe_doctest_main floe::floe doctest::doctest floe_warnings floe_dev_openmp floe_dev_simd
     nlohmann_json::nlohmann_json)
 
   # Discovery runs floe_tests --list-test-cases after each build. ADD_LABELS
@@ -112,6 +112,9 @@ if(FLOE_INSTALL)
   # find_package(floe COMPONENTS io) writing a break log and a JSON summary.
   floe_consumer_test(find_package_io io FIXTURE floe_package_prefix
     "-DCMAKE_PREFIX_PATH=${floe_package_prefix}")
+  # floe::native carries this build's SIMD level and flags; floe::floe adds none.
+  floe_consumer_test(find_package_native native FIXTURE floe_package_prefix
+    "-DCMAKE_PREFIX_PATH=${floe_package_prefix}" "-DFLOE_EXPECTED_SIMD=${FLOE_SIMD_LEVEL}")
 endif()
 
 floe_consumer_test(add_subdirectory add_subdirectory
@@ -158,7 +161,7 @@ set_tests_properties(${floe_package_tests} PROPERTIES LABELS package)
 # test needs a Python with the vtk module (Debian: python3-vtk9, for
 # /usr/bin/python3; or FLOE_VTK_PYTHON); without one it is left out.
 add_executable(floe_vtk_write io/vtk_write.cpp)
-target_link_libraries(floe_vtk_write PRIVATE floe::floe floe_warnings)
+target_link_libraries(floe_vtk_write PRIVATE floe::floe floe_warnings floe_dev_simd)
 set(FLOE_VTK_PYTHON "" CACHE FILEPATH "Python interpreter with the vtk module, for io.vtk_readback (empty: search)")
 if(FLOE_VTK_PYTHON)
   set(floe_vtk_candidates "${FLOE_VTK_PYTHON}")

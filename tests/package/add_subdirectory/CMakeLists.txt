@@ -10,11 +10,15 @@ endif()
 add_subdirectory("${FLOE_SOURCE_DIR}" floe-build)
 
 # As a subproject floe must add nothing but its library target.
-foreach(target IN ITEMS floe_tests floe_bench floe_warnings)
+foreach(target IN ITEMS floe_tests floe_bench floe_warnings floe_dev_openmp floe_dev_simd)
   if(TARGET ${target})
     message(FATAL_ERROR "floe defined developer target ${target} as a subproject")
   endif()
 endforeach()
+# floe::native is there for a parent that opts in; floe::floe does not link it.
+if(NOT TARGET floe::native)
+  message(FATAL_ERROR "floe defined no floe::native as a subproject")
+endif()
 
 add_executable(floe_consumer main.cpp)
 target_link_libraries(floe_consumer PRIVATE floe::floe)
