@@ -134,6 +134,14 @@ endif()
 if(FLOE_BUILD_TESTS OR FLOE_BUILD_EXAMPLES OR FLOE_BUILD_TOOLS OR FLOE_BUILD_BENCH)
   add_library(floe_dev_simd INTERFACE)
   target_link_libraries(floe_dev_simd INTERFACE floe_native)
+  # GCC 12's AVX-512 headers start masked intrinsics (_mm512_sqrt_pd, ...) from
+  # an undefined register, and -Wall reports that as (maybe) uninitialised
+  # wherever they are inlined, dozens of times per translation unit. Silenced
+  # at that level and compiler only; the sse2 and avx2 builds keep the warnings.
+  if(FLOE_SIMD_LEVEL STREQUAL "avx512" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
+     AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(floe_dev_simd INTERFACE -Wno-uninitialized -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 # --- Install / package -------------------------------------------------------
