@@ -26,11 +26,13 @@
 #include <floe/core/error.hpp>
 #include <floe/measure/gauge.hpp>
 #include <floe/measure/load_curve.hpp>
+#include <floe/measure/quasi_static_drive.hpp>
 #include <floe/scene/specimen.hpp>
 
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,7 +49,14 @@ struct test_options {
     /// (0: only its geometric part)
     double strength_bound = 0.0;
     deformation modulus_from = deformation::gauge;
+    /// How the tool moves: at the spec's speed (constant, the default), or the adaptive servo
+    drive_options drive{};
 };
+
+/// Steps between two speed updates of the adaptive drive: a tenth of a sample, at least one.
+[[nodiscard]] inline std::size_t drive_steps(std::size_t sample_steps) noexcept {
+    return std::max<std::size_t>(1, sample_steps / 10);
+}
 
 /// Why a test run ended.
 enum class test_end {
@@ -68,6 +77,10 @@ struct test_outcome {
     double travel_limit = 0.0;  ///< m: the tool travel limit in force at the end
     double first_break = -1.0;  ///< time of the first broken bond, s (-1: none)
     std::string error;          ///< why the run stopped early (the step's guard tripped); empty if it did not
+    /// The drive: its state at the end (the adaptive drive's top speed reached, when it came
+    /// back to the base speed for good; the constant drive's base speed only)
+    drive_state drive{};
+    double speed_at_first_break = 0.0; ///< m/s: the tool's speed at the sample of the first break (0: none)
 };
 
 /// The travel at which a test has lost its meaning, m: the beam height (bending), 20 % of the
@@ -123,10 +136,12 @@ struct test_state {
     double p_max = 0.0;          ///< largest load so far, N
     double gauge_initial = 0.0;  ///< the gauge's reading at the start (`specimen_gauge::initial`)
     bool started = false;        ///< false: the next run starts the test at the current state
+    drive_state drive{};         ///< the adaptive drive's speed law and the tool's travel
+    double speed_at_first_break = 0.0; ///< m/s (0: no break yet)
 
     template <class Archive>
     void serialize(Archive& ar) {
-        ar(curve)(t0)(p_max)(gauge_initial)(started);
+        ar(curve)(t0)(p_max)(gauge_initial)(started)(drive)(speed_at_first_break);
     }
 };
 
@@ -147,6 +162,11 @@ test_outcome run_specimen_test(Sim& sim, const scene::specimen& spec, const test
         throw invalid_argument("max time must be positive, got " + floe::detail::format_value(opt.max_time));
     floe::detail::require_non_negative("max travel", opt.max_travel);
     floe::detail::require_non_negative("strength bound", opt.strength_bound);
+    opt.drive.validate();
+    const bool adaptive = opt.drive.mode == drive_mode::adaptive;
+    if (adaptive && spec.spec.plates == scene::plate_kind::platens && spec.spec.kind == scene::test_kind::compression)
+        throw invalid_argument("the adaptive drive moves particle tools only: platens (field::walls) move at the "
+                               "constant velocity they were added with");
     if (!(spec.spec.speed > 0.0) && !std::isfinite(opt.max_time))
         throw invalid_argument("the tool does not move (speed 0): a test without a time limit would never end");
     test_outcome out;
@@ -163,6 +183,16 @@ test_outcome run_specimen_test(Sim& sim, const scene::specimen& spec, const test
     const auto every = static_cast<std::size_t>(std::max(1.0, std::round(opt.sample_interval / dt)));
     const double t0 = state.t0;
     const double speed = spec.spec.speed;
+    if (adaptive && !(speed > 0.0)) throw invalid_argument("the adaptive drive needs a positive tool speed");
+    if (!adaptive && state.drive.base == 0.0)
+        state.drive.base = state.drive.from = state.drive.to = state.drive.top_reached = speed;
+    // the adaptive drive's servo; the constant drive's tool moves at `speed` from t0 on
+    std::optional<quasi_static_drive> servo;
+    if (adaptive) {
+        servo.emplace(opt.drive, state.drive, speed);
+        set_tool_speed(sim, spec, servo->speed(sim.time() - t0)); // a resumed run: the speed it stopped at
+    }
+    const std::size_t chunk = drive_steps(every);
     const auto stopped = [&] {
         return !state.curve.empty() && state.curve.back().broken > 0 &&
                state.curve.back().load < opt.stop_fraction * state.p_max;
@@ -190,7 +220,18 @@ test_outcome run_specimen_test(Sim& sim, const scene::specimen& spec, const test
             break;
         }
         try {
-            sim.step(every);
+            if (servo) {
+                for (std::size_t done = 0; done < every;) {
+                    const std::size_t n = std::min(chunk, every - done);
+                    const double v = servo->speed(sim.time() - t0);
+                    set_tool_speed(sim, spec, v);
+                    sim.step(n);
+                    servo->advance(v, double(n) * dt);
+                    done += n;
+                }
+            } else {
+                sim.step(every);
+            }
             if (sim.guard() != 0) sim.check(); // at every sample too: a short run must not slip through
         } catch (const simulation_error& e) { // keep the curve so far; the caller reports it
             out.error = e.what();
@@ -199,7 +240,12 @@ test_outcome run_specimen_test(Sim& sim, const scene::specimen& spec, const test
         }
         const double load = tool_load(sim, spec);
         const std::size_t broken = sim.breaks().size();
-        state.curve.push_back({sim.time(), speed * (sim.time() - t0), gauge.reading(p), load, broken});
+        const double u = servo ? servo->travelled() : speed * (sim.time() - t0);
+        if (broken > 0 && state.speed_at_first_break == 0.0)
+            state.speed_at_first_break = servo ? servo->speed(sim.time() - t0) : speed;
+        if (servo) servo->observe(sim.time() - t0, max_bond_utilisation(sim), broken > 0);
+        else state.drive.travelled = u;
+        state.curve.push_back({sim.time(), u, gauge.reading(p), load, broken});
         state.p_max = std::max(state.p_max, load);
         progress(sim.time() - t0, load);
         out.failed = stopped();
@@ -212,6 +258,8 @@ test_outcome run_specimen_test(Sim& sim, const scene::specimen& spec, const test
         }
     }
     out.curve = state.curve;
+    out.drive = state.drive;
+    out.speed_at_first_break = state.speed_at_first_break;
     if (!sim.breaks().empty()) out.first_break = sim.breaks().front().time - t0;
     out.result = analyse(spec, out.curve, opt.modulus_from, out.gauge_length);
     return out;
