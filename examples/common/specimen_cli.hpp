@@ -94,6 +94,18 @@ public:
             {"tool-E", {"0", bend ? "Young's modulus of pin and supports, Pa (0: = particle E)"
                                   : "Young's modulus of the plates, Pa (0: particle E for particle plates, steel's "
                                     "200 GPa for platens)"}},
+            {"drive", {"constant", "how the tool moves: 'constant' at --speed throughout (the paper's), 'adaptive' "
+                                   "up to --drive-max-factor x --speed while no bond is near its strength, back at "
+                                   "--speed before the first break (measure/quasi_static_drive.hpp)"}},
+            {"drive-max-factor", {value(floe::measure::drive_options{}.max_factor),
+                                  "adaptive drive: top speed over --speed (>= 1)"}},
+            {"drive-ramp", {value(floe::measure::drive_options{}.ramp_time),
+                            "adaptive drive: s a change between --speed and the top speed takes (raised cosine)"}},
+            {"drive-slow-at", {value(floe::measure::drive_options{}.slow_at),
+                               "adaptive drive: the most loaded bond's sigma/sigma_b (or tau/tau_b) by which the tool "
+                               "is back at --speed, in (0, 1]"}},
+            {"drive-margin", {value(floe::measure::drive_options{}.margin),
+                              "adaptive drive: safety factor (>= 1) on the predicted rise of that ratio while slowing down"}},
             {"modulus-from", {"gauge", "E_s from 'gauge' (on the specimen) or 'tool' (pin/plate travel)"}},
             {"sample", {"1e-4", "curve sample interval, s of simulated time"}},
             {"stop-drop", {"0.5", "stop when the load falls below this fraction of P_max"}},
@@ -326,6 +338,18 @@ inline run::params to_params(const options& o) {
     if (o.str("max-time") != "none") p.test.max_time = o.num("max-time");
     if (o.str("max-travel") != "auto") p.test.max_travel = o.num("max-travel");
     p.force_size = o.flag("force-size");
+    const std::string drive = o.str("drive");
+    if (drive != "constant" && drive != "adaptive")
+        throw usage_error(fmt::format("--drive must be 'constant' or 'adaptive', got '{}'", drive));
+    auto& dr = p.test.drive;
+    dr.mode = drive == "adaptive" ? floe::measure::drive_mode::adaptive : floe::measure::drive_mode::constant;
+    dr.max_factor = o.num("drive-max-factor");
+    if (dr.max_factor < 1.0) throw usage_error(fmt::format("--drive-max-factor must be at least 1, got {}", o.str("drive-max-factor")));
+    dr.ramp_time = o.num("drive-ramp");
+    dr.slow_at = o.num("drive-slow-at");
+    if (dr.slow_at > 1.0) throw usage_error(fmt::format("--drive-slow-at must lie in (0, 1], got {}", o.str("drive-slow-at")));
+    dr.margin = o.num("drive-margin");
+    if (dr.margin < 1.0) throw usage_error(fmt::format("--drive-margin must be at least 1, got {}", o.str("drive-margin")));
     const std::string from = o.str("modulus-from");
     if (from != "gauge" && from != "tool") throw usage_error("--modulus-from must be 'gauge' or 'tool'");
     p.test.modulus_from = from == "gauge" ? floe::measure::deformation::gauge : floe::measure::deformation::tool;
@@ -334,6 +358,9 @@ inline run::params to_params(const options& o) {
         if (plates != "particles" && plates != "platen") throw usage_error("--plates must be 'particles' or 'platen'");
         p.plates = plates == "platen" ? floe::scene::plate_kind::platens : floe::scene::plate_kind::particles;
         p.platen_mu = o.num("platen-mu", false, true);
+        if (p.platens() && dr.mode == floe::measure::drive_mode::adaptive)
+            throw usage_error("--drive adaptive moves particle plates only: platens move at a constant --speed "
+                              "(use --plates particles or --drive constant)");
     }
     p.test = p.test_options();
     return p;

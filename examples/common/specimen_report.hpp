@@ -87,6 +87,14 @@ inline std::string to_json(const run::report& r) {
         .add("E_b", r.in.e_b)
         .add("sigma_b", r.in.sigma_b)
         .add("speed", r.in.speed)
+        .add("drive", r.in.adaptive() ? "adaptive" : "constant")
+        .add("drive_max_factor", r.in.adaptive() ? r.in.test.drive.max_factor : 1.0)
+        .add("drive_top_speed", r.outcome.drive.top_reached)
+        .add("drive_base_from", r.in.adaptive() && r.outcome.drive.base_since >= 0.0 ? r.outcome.drive.base_since : nan)
+        .add("drive_base_utilisation", r.in.adaptive() && r.outcome.drive.base_since >= 0.0
+                                           ? r.outcome.drive.base_utilisation
+                                           : nan)
+        .add("speed_at_first_break", r.outcome.speed_at_first_break > 0.0 ? r.outcome.speed_at_first_break : nan)
         .add("steps", r.steps)
         .add("dt", r.dt)
         .add("dt_rule", r.time_step_rule())
@@ -245,6 +253,17 @@ inline int print_report(const run::report& r, bool json) {
                "({}, {} doubles a lane pack)\n",
                r.dt, r.time_step_rule(), r.dt_critical, r.steps, r.simulated, r.wall, r.threads, r.threads == 1 ? "" : "s",
                floe::simd_level, floe::simd_lanes<double>);
+    if (p.adaptive()) {
+        const auto& dr = r.outcome.drive;
+        fmt::print("adaptive drive: up to {:g} x {:g} m/s (reached {:.4g} m/s); {}; speed at the first break {}\n",
+                   p.test.drive.max_factor, p.speed, dr.top_reached,
+                   dr.base_since >= 0.0 ? fmt::format("back at {:g} m/s from t = {:.4f} s (most loaded bond at {:.3f} "
+                                                      "of its strength)",
+                                                      p.speed, dr.base_since, dr.base_utilisation)
+                                        : std::string("never back at the base speed"),
+                   r.outcome.speed_at_first_break > 0.0 ? fmt::format("{:.4g} m/s", r.outcome.speed_at_first_break)
+                                                        : std::string("- (no break)"));
+    }
     const std::string breaks =
         r.broken == 0 ? std::string("no bond broke")
                       : fmt::format("broken bonds: {} ({} in tension, {} in shear), first at t = {:.4f} s", r.broken,

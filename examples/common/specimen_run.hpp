@@ -131,6 +131,11 @@ struct params {
     static constexpr double strength_bound_bending = 4.0;
     static constexpr double strength_bound_compression = 15.0;
 
+    /// Whether the tool moves by the adaptive drive (measure/quasi_static_drive.hpp).
+    [[nodiscard]] bool adaptive() const noexcept { return test.drive.mode == floe::measure::drive_mode::adaptive; }
+    /// The fastest the tool moves, m/s: `speed`, times the adaptive drive's top factor.
+    [[nodiscard]] double top_speed() const noexcept { return adaptive() ? test.drive.max_factor * speed : speed; }
+
     /// The test's options with the automatic travel limit's strength bound filled in.
     [[nodiscard]] floe::measure::test_options test_options() const {
         floe::measure::test_options t = test;
@@ -215,11 +220,14 @@ struct report {
 inline void check_drive(const params& in, double dt) {
     const bool bend = in.kind == floe::scene::test_kind::bending;
     const double tool_r = bend ? in.spec().tool_radius : in.d / 2;
-    if (in.speed * dt > 0.5 * tool_r)
+    const double top = in.top_speed();
+    if (top * dt > 0.5 * tool_r)
         throw floe::invalid_argument(fmt::format(
-            "--speed {:g} m/s moves the {} {:.3g} of its radius per time step of {:.3g} s, faster than the step "
-            "resolves (half a radius): --speed {:.3g} at most",
-            in.speed, bend ? "pin" : "top plate", in.speed * dt / tool_r, dt, 0.5 * tool_r / dt));
+            "--speed {:g} m/s{} moves the {} {:.3g} of its radius per time step of {:.3g} s, faster than the step "
+            "resolves (half a radius): {} {:.3g} at most",
+            in.speed, in.adaptive() ? fmt::format(" at --drive-max-factor {:g}", in.test.drive.max_factor) : "",
+            bend ? "pin" : "top plate", top * dt / tool_r, dt, in.adaptive() ? "a top speed of" : "--speed",
+            0.5 * tool_r / dt));
 }
 
 /// Throws std::invalid_argument with the counts when the scene of `in` would not fit this
@@ -262,8 +270,10 @@ public:
             resumed_ = true;
         }
         const bool bend = in.kind == floe::scene::test_kind::bending;
-        title_ = fmt::format("{}{}, d = {:g} mm, {:g} mm/s", bend ? "three-point bending" : "uniaxial compression",
-                             in.dim == 3 ? " (3D)" : "", 1e3 * in.d, 1e3 * in.speed);
+        title_ = fmt::format("{}{}, d = {:g} mm, {:g} mm/s{}", bend ? "three-point bending" : "uniaxial compression",
+                             in.dim == 3 ? " (3D)" : "", 1e3 * in.d, 1e3 * in.speed,
+                             in.adaptive() ? fmt::format(" (adaptive drive, up to {:g} x)", in.test.drive.max_factor)
+                                           : std::string());
         if (!out.vtk_dir.empty()) {
             vtk_.emplace(out.vtk_dir, bend ? "bending" : "compression");
             if (resumed_) vtk_->resume(sim.time()); // continues the series the first part wrote
