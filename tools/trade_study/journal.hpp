@@ -81,7 +81,8 @@ inline std::vector<std::tuple<test_kind, setting, outcome>> read_runs(const std:
                c_contacts = column("contact_bonded"), c_status = column("status"), c_e = column("E_s"),
                c_f = column("strength"), c_wall = column("cpu_s"), c_steps = column("steps"), c_step = column("dt"),
                c_crit = column("dt_critical"), c_broken = column("broken_bonds"), c_res = column("energy_residual_pct"),
-               c_part = column("particles"), c_bonds = column("bonds"), c_reps = column("timed_runs", false);
+               c_part = column("particles"), c_bonds = column("bonds"), c_reps = column("timed_runs", false),
+               c_drive = column("drive", false); // absent before the drive knob: constant
     std::vector<std::tuple<test_kind, setting, outcome>> out;
     for (int n = 2; std::getline(f, line); ++n) {
         if (line.empty()) continue;
@@ -109,6 +110,7 @@ inline std::vector<std::tuple<test_kind, setting, outcome>> read_runs(const std:
         s.euler = v[std::size_t(c_integ)] == "symplectic_euler";
         s.alpha = number(c_alpha);
         s.contacts = number(c_contacts) != 0.0;
+        s.adaptive = c_drive >= 0 && v[std::size_t(c_drive)] == "adaptive";
         outcome r;
         r.status = v[std::size_t(c_status)];
         r.e_s = number(c_e);
@@ -137,16 +139,16 @@ inline std::function<void(test_kind, const setting&, const outcome&)> open_journ
     if (!continues) {
         std::ofstream j(journal, std::ios::trunc);
         j << "scene,dt_factor,speed,d,scalar,integrator,local_damping,contact_bonded,status,E_s,strength,cpu_s,"
-             "steps,dt,dt_critical,broken_bonds,energy_residual_pct,particles,bonds,timed_runs\n";
+             "steps,dt,dt_critical,broken_bonds,energy_residual_pct,particles,bonds,timed_runs,drive\n";
     }
     return [journal](test_kind k, const setting& s, const outcome& r) {
         std::ofstream j(journal, std::ios::app);
         const auto full = [](double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : std::string(); };
-        j << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", scene_name(k), s.dt_factor,
+        j << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", scene_name(k), s.dt_factor,
                          s.speed, s.d, s.single ? "float" : "double", s.euler ? "symplectic_euler" : "velocity_verlet",
                          s.alpha, s.contacts ? 1 : 0, csv_quote(r.status), full(r.e_s), full(r.strength), full(r.wall),
                          r.steps, full(r.dt), full(r.dt_critical), r.broken, full(r.residual), r.particles, r.bonds,
-                         r.repeats);
+                         r.repeats, s.adaptive ? "adaptive" : "constant");
     };
 }
 

@@ -163,6 +163,7 @@ inline std::string page(const options& o, const sweep& sw, runner& runs, const s
                 }
                 for (const auto& w : rows) {
                     if (w.kind != k || w.knob != kn.id || !w.r.ok() || w.s == base) continue;
+                    if (kn.id == "drive" && w.reference) continue; // the constant drive at another size
                     double e = max_err(w.err_e, w.err_f), su = w.speedup;
                     if (kn.id == "precision") {
                         if (!w.s.single) continue;
@@ -232,6 +233,12 @@ inline std::string page(const options& o, const sweep& sw, runner& runs, const s
                     "too, since a crack opens by motion."},
         {"contacts", "Contacts between bonded pairs on (the paper's) or off (`--contact-bonded 0`): off, a bonded "
                      "pair's Hertz contact is skipped until its bond breaks."},
+        {"drive", "The adaptive drive (`--drive adaptive`, its default parameters: up to 20 times the speed, "
+                  "raised-cosine ramps of 0.01 s, back at the base speed before the most loaded bond reaches 0.99 "
+                  "of its strength, and from the first break on; measure/quasi_static_drive.hpp, "
+                  "[model.md](model.md)) against the constant drive at the base speed, at each particle size: the "
+                  "errors and the speed-up (CPU time) of each adaptive row are against the constant row of its own "
+                  "size. The drive is left out of the recommendation, which combines knobs at the base size."},
     };
     for (const auto& kn : knobs) {
         md << "## " << kn.title << "\n\n" << knob_text.at(kn.id) << "\n\n";
@@ -246,6 +253,7 @@ inline std::string page(const options& o, const sweep& sw, runner& runs, const s
             const bool ok = w.r.ok(), ran = w.r.steps > 0;
             std::string tag;
             if (w.s == base) tag = " (base)";
+            else if (kn.id == "drive" && w.reference) tag = " (reference of its size)";
             else if (kn.id != "size" && w.s == reference) tag = " (reference)";
             else if (kn.id == "size" && w.reference) tag = " (finest)";
             md << fmt::format("| {} | {}{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |", scene_name(w.kind),
@@ -272,7 +280,8 @@ inline std::string page(const options& o, const sweep& sw, runner& runs, const s
             const row* fastest = nullptr;
             int refused = 0, failed = 0;
             for (const auto& w : rows) {
-                if (w.kind != k || w.knob != kn.id || w.s == base || (kn.id != "size" && w.s == reference))
+                if (w.kind != k || w.knob != kn.id || w.s == base || (kn.id != "size" && w.s == reference) ||
+                    (kn.id == "drive" && w.reference))
                     continue;
                 if (w.r.status.rfind("refused", 0) == 0) ++refused;
                 else if (!w.r.ok()) ++failed;

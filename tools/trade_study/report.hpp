@@ -64,18 +64,18 @@ inline void write_runs_csv(const std::filesystem::path& dir, runner& runs, const
     std::ofstream csv(dir / "runs.csv");
     csv << "scene,knob,value,dt_factor,speed,d,scalar,integrator,local_damping,contact_bonded,status,E_s,"
            "strength,err_E_s_pct,err_strength_pct,err_E_s_vs_double_pct,err_strength_vs_double_pct,"
-           "cpu_s,steps,dt,dt_critical,speedup,broken_bonds,energy_residual_pct,particles,bonds,timed_runs\n";
+           "cpu_s,steps,dt,dt_critical,speedup,broken_bonds,energy_residual_pct,particles,bonds,timed_runs,drive\n";
     auto line = [&](test_kind k, const std::string& knob, const std::string& value, const setting& s,
                     const outcome& r, double ee, double ef, double pe, double pf, double su) {
         auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string(); };
         auto full = [](double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : std::string(); };
-        csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+        csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
                            scene_name(k), knob, csv_quote(value), s.dt_factor, s.speed, s.d,
                            s.single ? "float" : "double", s.euler ? "symplectic_euler" : "velocity_verlet",
                            s.alpha, s.contacts ? 1 : 0, csv_quote(r.status), full(r.e_s), full(r.strength),
                            num(ee), num(ef), num(pe), num(pf), full(r.wall), r.steps, full(r.dt),
                            full(r.dt_critical), num(su), r.broken, full(r.residual), r.particles, r.bonds,
-                           r.repeats);
+                           r.repeats, s.adaptive ? "adaptive" : "constant");
     };
     for (const auto k : scenes) {
         const outcome& b = runs.get(k, base, base);
@@ -108,13 +108,13 @@ inline plots write_plots(const std::filesystem::path& dir, runner& runs, const s
         {"dt", "lc rgb '#1f77b4' pt 7"},        {"speed", "lc rgb '#ff7f0e' pt 5"},
         {"size", "lc rgb '#2ca02c' pt 9"},      {"precision", "lc rgb '#d62728' pt 11"},
         {"integrator", "lc rgb '#9467bd' pt 13"}, {"damping", "lc rgb '#8c564b' pt 15"},
-        {"contacts", "lc rgb '#e377c2' pt 4"},
+        {"contacts", "lc rgb '#e377c2' pt 4"},     {"drive", "lc rgb '#17becf' pt 6"},
     };
     const std::map<std::string, std::string> series_title = {
         {"dt", "dt fraction"},          {"speed", "loading speed (m/s)"},
         {"size", "d (vs the finest)"},  {"precision", "float (vs double, same speed)"},
         {"integrator", "integrator"},   {"damping", "local damping"},
-        {"contacts", "bonded contacts"},
+        {"contacts", "bonded contacts"},     {"drive", "adaptive drive (vs constant, same d)"},
     };
     plots out;
     for (const auto k : scenes) {

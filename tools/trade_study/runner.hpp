@@ -6,7 +6,7 @@
 /// time, and reports each run to the journal as it ends; `run_knobs` runs the single-knob sweep
 /// and measures each run's errors: E_s and strength in % against the reference (the base at
 /// dt = 0.05 of the critical step), particle sizes against the finest size, float also against
-/// double at the same speed.
+/// double at the same speed, the adaptive drive against the constant one at the same size.
 #pragma once
 
 #include "settings.hpp"
@@ -68,6 +68,7 @@ inline outcome run_case(test_kind kind, const setting& s, const study_options& o
     p.local_damping = s.alpha;
     p.contact_bonded = s.contacts;
     p.threads = 1;
+    if (s.adaptive) p.test.drive.mode = floe::measure::drive_mode::adaptive; // its default parameters
     const double scale = 0.002 / s.speed; // the same tool travel per sample and at max_time
     p.test.sample_interval = o.sample_interval * scale;
     p.test.max_time = o.max_time * scale;
@@ -242,6 +243,8 @@ inline std::vector<row> run_knobs(runner& runs, const sweep& sw, const std::vect
         for (const auto& p : sw.plan) {
             if (p.knob == "base" || p.knob == "reference") continue;
             if (p.knob == "size") add(p.knob, p.value, p.s, finest_r, p.s.d == sw.sizes.back());
+            else if (p.knob == "drive") // against the constant drive at the same size
+                add(p.knob, p.value, p.s, runs.get(k, sw.with([&](setting& s) { s.d = p.s.d; }), base), !p.s.adaptive);
             else add(p.knob, p.value, p.s, ref_r, p.s == reference);
             // float refused at the base speed: run it where the drive is resolved, beside
             // double at the same speed
@@ -274,7 +277,9 @@ inline std::vector<row> run_knobs(runner& runs, const sweep& sw, const std::vect
     }
     for (auto& w : rows) {
         w.r = runs.get(w.kind, w.s, base); // with the base's final CPU time
-        const outcome& b = runs.get(w.kind, base, base);
+        // the drive's rows: against the constant drive at the same size
+        const outcome& b = w.knob == "drive" ? runs.get(w.kind, sw.with([&](setting& s) { s.d = w.s.d; }), base)
+                                             : runs.get(w.kind, base, base);
         if (w.r.ok() && b.ok()) w.speedup = b.wall / w.r.wall;
     }
     return rows;

@@ -44,17 +44,19 @@ struct setting {
     bool euler = false;      ///< symplectic Euler instead of velocity Verlet
     double alpha = 0.0;      ///< Cundall local damping
     bool contacts = true;    ///< contacts between bonded pairs
+    bool adaptive = false;   ///< the adaptive drive (measure/quasi_static_drive.hpp) instead of the constant one
 };
 
 inline bool operator==(const setting& a, const setting& b) {
     return a.dt_factor == b.dt_factor && a.speed == b.speed && a.d == b.d && a.single == b.single &&
-           a.euler == b.euler && a.alpha == b.alpha && a.contacts == b.contacts;
+           a.euler == b.euler && a.alpha == b.alpha && a.contacts == b.contacts && a.adaptive == b.adaptive;
 }
 
-/// One string per scene and setting: a run is done once per key.
+/// One string per scene and setting: a run is done once per key (the constant drive's keys are
+/// those of the studies before the drive knob).
 inline std::string key(test_kind k, const setting& s) {
-    return fmt::format("{}|{}|{}|{}|{}|{}|{}|{}", int(k), s.dt_factor, s.speed, s.d, s.single, s.euler, s.alpha,
-                       s.contacts);
+    return fmt::format("{}|{}|{}|{}|{}|{}|{}|{}{}", int(k), s.dt_factor, s.speed, s.d, s.single, s.euler, s.alpha,
+                       s.contacts, s.adaptive ? "|adaptive" : "");
 }
 
 inline const char* scene_name(test_kind k) { return k == test_kind::bending ? "bending" : "compression"; }
@@ -72,6 +74,7 @@ inline std::string describe(const setting& s, const setting& base) {
     if (s.euler != base.euler) parts.push_back(s.euler ? "symplectic Euler" : "velocity Verlet");
     if (s.alpha != base.alpha) parts.push_back(s.alpha > 0 ? fmt::format("alpha {:g}", s.alpha) : "no local damping");
     if (s.contacts != base.contacts) parts.push_back(s.contacts ? "bonded contacts on" : "bonded contacts off");
+    if (s.adaptive != base.adaptive) parts.push_back(s.adaptive ? "adaptive drive" : "constant drive");
     if (parts.empty()) return "base";
     std::string out = parts.front();
     for (std::size_t k = 1; k < parts.size(); ++k) out += ", " + parts[k];
@@ -97,6 +100,7 @@ inline const std::vector<knob_spec> knobs = {
     {"integrator", "Integrator"},
     {"damping", "Cundall local damping"},
     {"contacts", "Contacts between bonded pairs"},
+    {"drive", "Adaptive drive"},
 };
 
 /// Parses a comma-separated list of sizes, m.
@@ -130,11 +134,12 @@ inline double parse_positive(const std::string& opt, const std::string& s) {
 }
 
 inline void print_help(const char* prog) {
-    fmt::print("usage: {} [--quick] [--out DIR] [--sizes LIST] [--d D] [--max-time T] [--scene S] [--reuse FILE]\n"
-               "       [--append FILE]...\n"
+    fmt::print("usage: {} [--quick] [--out DIR] [--sizes LIST] [--drive-sizes LIST] [--d D] [--max-time T] [--scene S]\n"
+               "       [--reuse FILE] [--append FILE]...\n"
                "  --quick        leave out d = 2.5 mm (the particle-size errors are then against 5 mm)\n"
                "  --out DIR      write DIR/trade-offs.md and DIR/trade-offs/ [docs]\n"
                "  --sizes LIST   particle sizes of the size knob, m, comma-separated [0.02,0.01,0.005,0.0025]\n"
+               "  --drive-sizes LIST  sizes at which the adaptive drive runs beside the constant one [the --sizes]\n"
                "  --d D          particle size of the base setting, m (for quick checks of the pipeline) [0.01]\n"
                "  --max-time T   simulated time limit at 0.002 m/s, s, scaled with 1/speed [5]\n"
                "  --scene S      bending, compression or both [both]\n"
@@ -152,6 +157,7 @@ struct options {
     std::string out_dir = "docs";
     bool quick = false;
     std::vector<double> sizes{0.02, 0.01, 0.005, 0.0025}; ///< of the size knob, largest first, with the base's
+    std::vector<double> drive_sizes; ///< of the drive knob, largest first (empty: `sizes`)
     study_options study;
     double base_d = 0.01;
     std::vector<test_kind> scenes{test_kind::bending, test_kind::compression};
@@ -182,8 +188,8 @@ inline std::optional<options> parse_options(int argc, char** argv) {
             o.command += " --quick";
             continue;
         }
-        if (k != "--out" && k != "--sizes" && k != "--d" && k != "--max-time" && k != "--scene" && k != "--reuse" &&
-            k != "--append")
+        if (k != "--out" && k != "--sizes" && k != "--drive-sizes" && k != "--d" && k != "--max-time" &&
+            k != "--scene" && k != "--reuse" && k != "--append")
             throw usage_error(fmt::format("unknown option '{}' (see --help)", k));
         if (!has_value) {
             if (i + 1 >= argc) throw usage_error(fmt::format("option {} needs a value", k));
@@ -197,6 +203,9 @@ inline std::optional<options> parse_options(int argc, char** argv) {
             o.sizes = parse_sizes(v);
             sizes_given = true;
             o.command += " --sizes " + v;
+        } else if (k == "--drive-sizes") {
+            o.drive_sizes = parse_sizes(v);
+            o.command += " --drive-sizes " + v;
         } else if (k == "--d") {
             o.base_d = parse_positive(k, v);
             if (o.base_d > 0.035) throw usage_error("--d must not exceed 0.035 m");
@@ -224,6 +233,7 @@ inline std::optional<options> parse_options(int argc, char** argv) {
         o.sizes.push_back(o.base_d);
         std::sort(o.sizes.begin(), o.sizes.end(), std::greater<>());
     }
+    if (o.drive_sizes.empty()) o.drive_sizes = o.sizes;
     return o;
 }
 
@@ -237,6 +247,7 @@ struct planned {
 struct sweep {
     setting base, reference;
     std::vector<double> sizes; ///< of the size knob, largest first; the finest is its reference
+    std::vector<double> drive_sizes; ///< of the drive knob: the adaptive drive against the constant one at each
     std::vector<double> dt_values{0.05, 0.1, 0.2, 0.5, 0.7, 0.9};
     std::vector<double> speed_values{0.002, 0.02, 0.2, 2.0};
     std::vector<double> alpha_values{0.0, 0.2, 0.7};
@@ -257,6 +268,7 @@ inline sweep make_sweep(const options& o) {
     w.reference = w.base;
     w.reference.dt_factor = 0.05;
     w.sizes = o.sizes;
+    w.drive_sizes = o.drive_sizes;
     auto& plan = w.plan;
     plan.push_back({"base", "base", w.base});
     plan.push_back({"reference", "reference", w.reference});
@@ -274,6 +286,13 @@ inline sweep make_sweep(const options& o) {
                         w.with([&](setting& s) { s.alpha = a; })});
     plan.push_back({"contacts", "on", w.base});
     plan.push_back({"contacts", "off", w.with([](setting& s) { s.contacts = false; })});
+    for (double d : w.drive_sizes) {
+        plan.push_back({"drive", "constant, " + mm(d), w.with([&](setting& s) { s.d = d; })});
+        plan.push_back({"drive", "adaptive, " + mm(d), w.with([&](setting& s) {
+                            s.d = d;
+                            s.adaptive = true;
+                        })});
+    }
     return w;
 }
 
