@@ -6,8 +6,12 @@ Inputs (all under --data, build/performance by default):
   kernels.json, specimens.json, boxes.json   floe_bench --benchmark_format=json output
   rewrite.txt      lines "<label> <old|new> <round> key=value ..." from bench/step_driver.cpp
   full_runs/*.json three_point_bending --json output, one file per d
+  limit.txt        lines "<5mm|2.5mm> <round> <bench/limits/bond_kernel_limit.cpp output>"
+  fracture/        constant.json / adaptive.json (three_point_bending --d 0.0025 --threads 2 --json)
+                   with <drive>.time ("wall_s=... exit=..."), or <drive>.refused (the error line)
   meta.env         KEY=VALUE lines: MACHINE, CORES, DATE, COMMIT, COMMAND, BASELINE, QUICK, ...
-Optional: --peers FILE (build/peers/peers.md), included as it is.
+Optional: --peers FILE (build/peers/peers.md), included as it is; its floe / Yade ratios on the
+bending beam also fill the targets table.
 """
 
 import argparse
@@ -18,11 +22,20 @@ import re
 import statistics
 import sys
 
-# Targets of the issue: name -> value.
-TARGET_2D_BOND_STEPS = 5e7      # 2D bending d = 2.5 mm, double, one thread, bond-steps/s
-TARGET_THREAD_SCALING = 1.7     # two threads over one, same case
-TARGET_3D_BOND_STEPS = 1e7      # 3D bonded, bond-steps/s
-TARGET_FLOAT_OVER_DOUBLE = 1.3  # bond kernel, bonds/s
+# Targets: at least (rates, ratios) or at most (wall times).
+TARGET_OVER_LIMIT = 1.0         # 2D bonded beam, Hertz, double, 1 thread: bond-steps/s over the yardstick's
+TARGET_FLOAT_OVER_DOUBLE = 1.4  # same scene, float over double, bond-steps/s
+TARGET_THREAD_SCALING = 1.8     # same scene, 2 threads over 1
+TARGET_3D_BOND_STEPS = 4e7      # 3D bonded beam, Hertz, double, 1 thread, bond-steps/s
+TARGET_OVER_YADE = 20.0         # floe over Yade on the bending beam, one thread each (scripts/peers.sh)
+TARGET_FRACTURE_CONSTANT_S = 300.0  # d = 2.5 mm bending to fracture, 2 threads, constant drive: wall s, less than
+TARGET_FRACTURE_ADAPTIVE_S = 60.0   # the same with --drive adaptive
+
+# The earlier targets, kept in their own table for comparison.
+EARLIER_2D_BOND_STEPS = 5e7      # 2D bending d = 2.5 mm, double, one thread, bond-steps/s
+EARLIER_THREAD_SCALING = 1.7     # two threads over one, same case
+EARLIER_3D_BOND_STEPS = 1e7      # 3D bonded, bond-steps/s
+EARLIER_FLOAT_OVER_DOUBLE = 1.3  # bond kernel, bonds/s
 
 
 def load_env(path):
@@ -286,18 +299,131 @@ def variants_section(bench, keyed):
     return "\n".join(out)
 
 
-def targets_section(keyed, bench):
+LIMIT_RATE = re.compile(r"([0-9.]+(?:e[+-]?[0-9]+)?) bond-steps/s")
+
+
+def load_limit(path):
+    """Yardstick rounds: size label ("5mm", "2.5mm") -> the best bond-steps/s and the number of rounds."""
+    best = {}
+    if not os.path.exists(path):
+        return best
+    for line in open(path):
+        parts = line.split(None, 2)
+        m = LIMIT_RATE.search(line)
+        if len(parts) < 3 or m is None:
+            continue
+        rate, rounds = best.get(parts[0], (0.0, 0))
+        best[parts[0]] = (max(rate, float(m.group(1))), rounds + 1)
+    return best
+
+
+def peers_bending_ratios(path):
+    """d in mm -> floe / Yade on the bending beam, from the table of scripts/peers.sh."""
+    out = {}
+    if not os.path.exists(path):
+        return out
+    for line in open(path):
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        m = re.match(r"bending d = ([0-9.]+) mm$", cells[0]) if len(cells) >= 9 else None
+        if m and "Yade" in cells[1]:
+            try:
+                out[float(m.group(1))] = float(cells[8])
+            except ValueError:
+                pass
+    return out
+
+
+def load_fracture(directory):
+    """drive -> {"wall": s or None, "json": dict or None, "refused": error line or None, "exit": code}."""
+    out = {}
+    for drive in ("constant", "adaptive"):
+        rec = {"wall": None, "json": None, "refused": None, "exit": None}
+        base = os.path.join(directory, drive)
+        if os.path.exists(base + ".refused"):
+            rec["refused"] = open(base + ".refused").read().strip() or "refused"
+        if os.path.exists(base + ".time"):
+            kv = dict(p.split("=", 1) for p in open(base + ".time").read().split() if "=" in p)
+            rec["wall"] = float(kv["wall_s"]) if "wall_s" in kv else None
+            rec["exit"] = int(kv["exit"]) if "exit" in kv else None
+        try:
+            with open(base + ".json") as f:
+                rec["json"] = json.loads(f.read().strip().splitlines()[-1])
+        except (OSError, ValueError, IndexError):
+            pass
+        if rec["wall"] is not None or rec["refused"] is not None:
+            out[drive] = rec
+    return out
+
+
+def targets_section(keyed, limit, peers, fracture, fracture_asked, limit_cxx):
+    rows = []
+    sizes = ((2500, "2.5mm"), (5000, "5mm"))
+    for d, label in sizes:
+        one = get(keyed.get(("bending_step", "disk_d", "hertz", d, 1)), "bond_steps_per_s")
+        lim = limit.get(label, (None, 0))[0]
+        r = ratio(one, lim)
+        rows.append([f"2D bonded beam, Hertz, d = {d / 1000:g} mm, double, 1 thread: bond-steps/s over the "
+                     f"yardstick's ({fmt_rate(one)} / {fmt_rate(lim)})", f">= {TARGET_OVER_LIMIT:g}", fmt_ratio(r),
+                     fmt_ratio(ratio(r, TARGET_OVER_LIMIT))])
+    for d, _ in sizes:
+        dbl = get(keyed.get(("bending_step", "disk_d", "hertz", d, 1)), "bond_steps_per_s")
+        flt = get(keyed.get(("bending_step", "disk_f", "hertz", d, 1)), "bond_steps_per_s")
+        r = ratio(flt, dbl)
+        rows.append([f"same, d = {d / 1000:g} mm: float over double, bond-steps/s", f">= {TARGET_FLOAT_OVER_DOUBLE:g}",
+                     fmt_ratio(r), fmt_ratio(ratio(r, TARGET_FLOAT_OVER_DOUBLE))])
+    for d, _ in sizes:
+        one = get(keyed.get(("bending_step", "disk_d", "hertz", d, 1)), "bond_steps_per_s")
+        two = get(keyed.get(("bending_step", "disk_d", "hertz", d, 2)), "bond_steps_per_s")
+        r = ratio(two, one)
+        rows.append([f"same, d = {d / 1000:g} mm, double: 2 threads over 1", f">= {TARGET_THREAD_SCALING:g}",
+                     fmt_ratio(r), fmt_ratio(ratio(r, TARGET_THREAD_SCALING))])
+    for d in sorted({k[3] for k in keyed if k[:3] == ("bending_step", "sphere_d", "hertz")}, reverse=True):
+        v = get(keyed.get(("bending_step", "sphere_d", "hertz", d, 1)), "bond_steps_per_s")
+        rows.append([f"3D bonded beam, Hertz, d = {d / 1000:g} mm, double, 1 thread: bond-steps/s",
+                     f">= {fmt_rate(TARGET_3D_BOND_STEPS)}", fmt_rate(v), fmt_ratio(ratio(v, TARGET_3D_BOND_STEPS))])
+    if peers:
+        for d in sorted(peers, reverse=True):
+            rows.append([f"floe over Yade, bending beam d = {d:g} mm, 1 thread each: bond-steps/s",
+                         f">= {TARGET_OVER_YADE:g}", f"{peers[d]:.1f}", fmt_ratio(ratio(peers[d], TARGET_OVER_YADE))])
+    else:
+        rows.append(["floe over Yade, bending beam, 1 thread each: bond-steps/s", f">= {TARGET_OVER_YADE:g}",
+                     "not run (scripts/peers.sh, or --peers)", "n/a"])
+    for drive, target in (("constant", TARGET_FRACTURE_CONSTANT_S), ("adaptive", TARGET_FRACTURE_ADAPTIVE_S)):
+        what = f"2D bending to fracture, d = 2.5 mm, 2 threads, {drive} drive: wall seconds"
+        rec = fracture.get(drive)
+        if rec is None:
+            rows.append([what, f"< {target:g}", "not run" + ("" if fracture_asked else " (--fracture)"), "n/a"])
+        elif rec["refused"] is not None:
+            rows.append([what, f"< {target:g}", f"not run: three_point_bending refused it ({rec['refused']})", "n/a"])
+        else:
+            j = rec["json"] or {}
+            note = ""
+            if rec["exit"] not in (0, None) or not j.get("failed", False):
+                note = f" (exit {rec['exit']}{', ' + j['end'] if 'end' in j else ''}: no fracture)"
+            rows.append([what, f"< {target:g}", f"{rec['wall']:.1f}{note}", fmt_ratio(ratio(rec["wall"], target))])
+    return "\n".join(["## Against the targets", "",
+                      "Rates and ratios meet their target at 1.00 or more in the last column, wall times (`< T`) at "
+                      "less than 1.00. The yardstick is bench/limits/bond_kernel_limit.cpp (2D parallel bonds alone, "
+                      "laid out as well as possible, no contacts), built with "
+                      f"`{limit_cxx or 'g++ -O3 -march=native'}` and run at the beam sizes of "
+                      "d = 5 and 2.5 mm in rounds between the benchmarks, the best round of each. The wall times are "
+                      "those of the whole `three_point_bending --d 0.0025 --threads 2 --json` process, set-up "
+                      "included.", "",
+                      table(["quantity", "target", "measured", "measured / target"], rows), ""])
+
+
+def earlier_targets_section(keyed, bench):
     rows = []
     one = keyed.get(("bending_step", "disk_d", "hertz", 2500, 1))
     two = keyed.get(("bending_step", "disk_d", "hertz", 2500, 2))
     b1, b2 = get(one, "bond_steps_per_s"), get(two, "bond_steps_per_s")
-    rows.append(["2D bending, d = 2.5 mm, double, 1 thread: bond-steps/s", fmt_rate(TARGET_2D_BOND_STEPS), fmt_rate(b1),
-                 fmt_ratio(ratio(b1, TARGET_2D_BOND_STEPS))])
+    rows.append(["2D bending, d = 2.5 mm, double, 1 thread: bond-steps/s", fmt_rate(EARLIER_2D_BOND_STEPS), fmt_rate(b1),
+                 fmt_ratio(ratio(b1, EARLIER_2D_BOND_STEPS))])
     s = ratio(b2, b1)
-    rows.append(["same, 2 threads over 1", f"{TARGET_THREAD_SCALING:g}", fmt_ratio(s),
-                 fmt_ratio(ratio(s, TARGET_THREAD_SCALING))])
-    rows.append(["same, 2 threads: bond-steps/s", fmt_rate(TARGET_THREAD_SCALING * TARGET_2D_BOND_STEPS), fmt_rate(b2),
-                 fmt_ratio(ratio(b2, TARGET_THREAD_SCALING * TARGET_2D_BOND_STEPS))])
+    rows.append(["same, 2 threads over 1", f"{EARLIER_THREAD_SCALING:g}", fmt_ratio(s),
+                 fmt_ratio(ratio(s, EARLIER_THREAD_SCALING))])
+    rows.append(["same, 2 threads: bond-steps/s", fmt_rate(EARLIER_THREAD_SCALING * EARLIER_2D_BOND_STEPS), fmt_rate(b2),
+                 fmt_ratio(ratio(b2, EARLIER_THREAD_SCALING * EARLIER_2D_BOND_STEPS))])
     for d in (10000, 5000):
         for t in (1, 2):
             r = keyed.get(("bending_step", "sphere_d", "hertz", d, t))
@@ -305,7 +431,7 @@ def targets_section(keyed, bench):
                 continue
             v = get(r, "bond_steps_per_s")
             rows.append([f"3D bending, d = {d / 1000:g} mm, double, {t} thread{'s' if t > 1 else ''}: bond-steps/s",
-                         fmt_rate(TARGET_3D_BOND_STEPS), fmt_rate(v), fmt_ratio(ratio(v, TARGET_3D_BOND_STEPS))])
+                         fmt_rate(EARLIER_3D_BOND_STEPS), fmt_rate(v), fmt_ratio(ratio(v, EARLIER_3D_BOND_STEPS))])
     for dim in ("disk", "sphere"):
         for row in sorted(bench.values(), key=lambda r: r["name"]):
             if row["family"] != "bond_kernel" or row["targs"] != [dim + "_d"]:
@@ -314,10 +440,29 @@ def targets_section(keyed, bench):
             fl = find(bench, "bond_kernel", [dim + "_f"], d_um=d)
             r = ratio(get(fl, "items_per_second"), get(row, "items_per_second"))
             rows.append([f"bond kernel {dim_of(dim)}, d = {int(d) / 1000:g} mm: float / double bonds/s",
-                         f"{TARGET_FLOAT_OVER_DOUBLE:g}", fmt_ratio(r), fmt_ratio(ratio(r, TARGET_FLOAT_OVER_DOUBLE))])
-    return "\n".join(["## Against the targets", "",
+                         f"{EARLIER_FLOAT_OVER_DOUBLE:g}", fmt_ratio(r), fmt_ratio(ratio(r, EARLIER_FLOAT_OVER_DOUBLE))])
+    return "\n".join(["## Against the earlier targets", "",
                       "Measured over target: 1.00 or more meets it.", "",
                       table(["quantity", "target", "measured", "measured / target"], rows), ""])
+
+
+def simd_of(data):
+    """The SIMD level and lanes of double the example binaries report in their --json, or None."""
+    for sub in ("full_runs", "fracture"):
+        directory = os.path.join(data, sub)
+        if not os.path.isdir(directory):
+            continue
+        for name in sorted(os.listdir(directory)):
+            if not name.endswith(".json"):
+                continue
+            try:
+                with open(os.path.join(directory, name)) as f:
+                    j = json.loads(f.read().strip().splitlines()[-1])
+            except (OSError, ValueError, IndexError):
+                continue
+            if "simd" in j:
+                return j["simd"], j.get("simd_lanes_double")
+    return None
 
 
 def rewrite_section(path, env):
@@ -406,6 +551,13 @@ def main():
     if not bench:
         sys.exit(f"no benchmark results under {a.data}")
 
+    simd = simd_of(a.data)
+    setting = env.get("FLOE_SIMD") or "?"
+    if simd is None:
+        simd_text = f"SIMD level: not reported by the example binaries (FLOE_SIMD={setting})."
+    else:
+        simd_text = (f"SIMD level: {simd[0]} ({simd[1]} doubles a lane pack; FLOE_SIMD={setting}), as "
+                     "three_point_bending's `--json` reports it; floe_bench is built with the same flags.")
     head = ["# floe performance", "",
             f"Generated by `{env.get('COMMAND', 'scripts/performance.sh')}` on {env.get('DATE', '?')} at commit "
             f"{env.get('COMMIT', '?')}.", "",
@@ -414,9 +566,13 @@ def main():
             f"{env.get('REPETITIONS', '?')} repetition(s) of at least {env.get('MIN_TIME', '?')} s each, "
             "the median reported." + (" Quick run (`--quick`): fewer repetitions and shorter runs, so the numbers "
                                        "are rougher." if env.get("QUICK") == "1" else ""),
-            "", "Rates are per second of real time; M = 10^6, G = 10^9.", ""]
+            "", simd_text, "", "Rates are per second of real time; M = 10^6, G = 10^9.", ""]
     scenes, keyed = scene_section(bench)
-    parts = head + [targets_section(keyed, bench), scenes, variants_section(bench, keyed), kernel_section(bench),
+    targets = targets_section(keyed, load_limit(os.path.join(a.data, "limit.txt")), peers_bending_ratios(a.peers),
+                              load_fracture(os.path.join(a.data, "fracture")), env.get("FRACTURE") == "1",
+                              env.get("LIMIT_CXX", ""))
+    parts = head + [targets, earlier_targets_section(keyed, bench), scenes, variants_section(bench, keyed),
+                    kernel_section(bench),
                     rewrite_section(os.path.join(a.data, "rewrite.txt"), env),
                     full_runs_section(os.path.join(a.data, "full_runs"), env)]
     if os.path.exists(a.peers):
