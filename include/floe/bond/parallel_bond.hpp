@@ -84,22 +84,22 @@ FLOE_LANE_INLINE void sin_one_minus_cos(S phi, S& sin_phi, S& one_minus_cos) noe
     }
 }
 
-/// `sin_one_minus_cos` lane by lane: the series on both lanes when both angles are small.
-template <class S>
-FLOE_LANE_INLINE void sin_one_minus_cos(detail::pack2<S> phi, detail::pack2<S>& sin_phi, detail::pack2<S>& one_minus_cos) noexcept {
-    using P = detail::pack2<S>;
+/// `sin_one_minus_cos` lane by lane: the series on every lane when all the angles are small.
+template <class S, int N>
+FLOE_LANE_INLINE void sin_one_minus_cos(detail::pack<S, N> phi, detail::pack<S, N>& sin_phi,
+                                        detail::pack<S, N>& one_minus_cos) noexcept {
+    using P = detail::pack<S, N>;
     const P p2 = phi * phi;
-    if ((p2 < P(S(1) / S(4096))).lane(0) && (p2 < P(S(1) / S(4096))).lane(1)) [[likely]] {
+    if ((p2 < P(S(1) / S(4096))).all()) [[likely]] {
         const P c6(S(1) / S(6)), c20(S(1) / S(20)), c42(S(1) / S(42)), c72(S(1) / S(72));
         const P c12(S(1) / S(12)), c30(S(1) / S(30)), c56(S(1) / S(56)), one(S(1)), half(S(0.5));
         sin_phi = phi * (one - p2 * c6 * (one - p2 * c20 * (one - p2 * c42 * (one - p2 * c72))));
         one_minus_cos = half * p2 * (one - p2 * c12 * (one - p2 * c30 * (one - p2 * c56)));
     } else {
-        S s0, s1, o0, o1;
-        sin_one_minus_cos(phi.lane(0), s0, o0);
-        sin_one_minus_cos(phi.lane(1), s1, o1);
-        sin_phi = P(s0, s1);
-        one_minus_cos = P(o0, o1);
+        S s[N], o[N];
+        for (int l = 0; l < N; ++l) sin_one_minus_cos(phi.lane(l), s[l], o[l]);
+        sin_phi = P::load(s);
+        one_minus_cos = P::load(o);
     }
 }
 

@@ -94,7 +94,7 @@ concept ActiveBondLaw =
     requires {
         { B::constant_count } -> std::convertible_to<int>;
         { B::template history_count<Dim::dim> } -> std::convertible_to<int>;
-    } && BondUpdateFor<B, Dim, typename Dim::scalar> && BondUpdateFor<B, Dim, detail::pack2<typename Dim::scalar>> &&
+    } && BondUpdateFor<B, Dim, typename Dim::scalar> && BondUpdateFor<B, Dim, detail::native_pack<typename Dim::scalar>> &&
     requires(const B& law, const Dim& dim, typename Dim::scalar s, const typename Dim::scalar (&n)[Dim::dim],
              const typename Dim::scalar* c, const typename Dim::scalar* h) {
         { law.constants(dim, s, s) } noexcept -> std::same_as<std::array<typename Dim::scalar, std::size_t(B::constant_count)>>;

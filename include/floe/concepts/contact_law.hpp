@@ -93,7 +93,7 @@ concept ContactForceFor = requires(const L& law, const contact::kinematics<V, Di
 template <class L, class Dim>
 concept ActiveContactLaw =
     Dimension<Dim> && L::enabled && std::copy_constructible<L> && Checkpointable<L> &&
-    ContactForceFor<L, Dim, typename Dim::scalar> && ContactForceFor<L, Dim, detail::pack2<typename Dim::scalar>> &&
+    ContactForceFor<L, Dim, typename Dim::scalar> && ContactForceFor<L, Dim, detail::native_pack<typename Dim::scalar>> &&
     requires(const L& law, typename Dim::scalar delta, const contact::pair_props<typename Dim::scalar>& p) {
         { law.normal_energy(delta, p) } noexcept -> std::same_as<typename Dim::scalar>;
         { law.reference_stiffness(p, delta) } noexcept -> std::same_as<contact::stiffness_bound<typename Dim::scalar>>;

@@ -64,7 +64,7 @@ struct hertz {
 
     /// The contact force (contact/spring_dashpot.hpp); history: the tangential spring.
     template <class V, int D, int R>
-    [[nodiscard]] contact_force<V, D, R> force(const kinematics<V, D, R>& k, V* history) const noexcept {
+    [[nodiscard]] FLOE_LANE_INLINE contact_force<V, D, R> force(const kinematics<V, D, R>& k, V* history) const noexcept {
         return spring_dashpot(k, coefficients(k.delta, k.props), V(friction<lane_scalar<V>>()), history);
     }
 

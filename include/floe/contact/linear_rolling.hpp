@@ -95,7 +95,7 @@ struct linear_rolling {
     }
 
     template <class V, int D, int R>
-    [[nodiscard]] contact_force<V, D, R> force(const kinematics<V, D, R>& k, V* history) const noexcept {
+    [[nodiscard]] FLOE_LANE_INLINE contact_force<V, D, R> force(const kinematics<V, D, R>& k, V* history) const noexcept {
         using S = lane_scalar<V>;
         using std::sqrt;
         contact_force<V, D, R> out =

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 /// @file
 /// Lane types: a law's formulas are function templates over `V`, the scalar `S` of the
-/// dimension policy or the SIMD pack of S the loops use (detail/pack.hpp). Both spell the maths
+/// dimension policy or the SIMD pack of S the loops use (detail/pack.hpp: `floe::simd_lanes<S>` lanes, set by the
+/// compile target). Both spell the maths
 /// alike: + - * /, comparisons giving a mask (`lane_mask<V>`: bool for a scalar), and the free
 /// functions sqrt, abs, copysign, pow (std:: for a scalar, lane-wise for a pack: write
 /// `using std::sqrt;` before the call), `select(mask, a, b)` (a where the mask is set) and
@@ -33,10 +34,10 @@ struct lane_traits<S> {
     using mask = bool;
 };
 
-template <class S>
-struct lane_traits<detail::pack2<S>> {
+template <class S, int N>
+struct lane_traits<detail::pack<S, N>> {
     using scalar = S;
-    using mask = detail::pack2_mask<S>;
+    using mask = detail::pack_mask<S, N>;
 };
 
 /// The scalar of a lane type.

@@ -18,8 +18,8 @@
 /// In 2D with t = (-n_y, n_x): V . n = (v_j - v_i) . n and V . t = (v_j - v_i) . t - u_z
 /// (n . n = 1 up to round-off).
 ///
-/// Speed: two bonds per iteration in the lanes of a `pack2` (bit for bit the scalar arithmetic,
-/// the forces added lane 0 first, so in bond order); the geometry, with its square root and
+/// Speed: N bonds per iteration in the lanes of a `pack<S, N>`, N = `floe::simd_lanes<S>` by
+/// default (bit for bit the scalar arithmetic, the forces added lane 0 first, so in bond order); the geometry, with its square root and
 /// division, in a pass of its own over a chunk of bonds before the update; in 3D the update and
 /// the forces in passes of their own too (short bodies keep many bonds in flight); the law's
 /// division-free screen (`may_break`) in front of its break test.
@@ -63,48 +63,56 @@ template <class P>
     return vn - P(S(0.5)) * dt * (dv2 - vn * vn) * inv_len * (P(S(1)) + vn * dt * inv_len);
 }
 
-/// The two bonds of one lane pair of a chunk's loop: b = c0 + e and b + 1, their particles,
-/// which are intact, and `own(a)`: the pair's entries of a per-bond array. `Two` is false only
-/// for the last odd bond of a chunk, which then runs in both lanes (lane 1 is dropped); as a
-/// template argument it leaves the common pair branch-free loads, which the compiler drops
-/// where the law does not read them.
-template <class P, bool Two>
+/// The N bonds of one lane group of a chunk's loop: b = c0 + e, ..., b + N - 1, their particles
+/// i[l] and j[l], `on` (bit l: lane l's bond is intact), and `own(a)`: the group's entries of a
+/// per-bond array. `Full` is false only for the last group of a chunk when it has fewer than N
+/// bonds: its spare lanes repeat the last bond and are never applied. As a template argument
+/// it leaves the common group branch-free loads, which the compiler drops where the law does
+/// not read them.
+template <class P, bool Full>
 struct bond_lanes {
-    static constexpr bool two = Two;
-    std::size_t b, i0, j0, i1, j1;
-    bool on0, on1;
-    bond_lanes(std::size_t c0, std::size_t e, const std::uint8_t* alive, const std::uint32_t* bi,
+    static constexpr int N = P::lanes;
+    static constexpr bool full = Full;
+    std::size_t b;
+    std::uint32_t k[N], i[N], j[N];
+    unsigned on = 0;
+    bond_lanes(std::size_t c0, std::size_t e, std::size_t m, const std::uint8_t* alive, const std::uint32_t* bi,
                const std::uint32_t* bj) noexcept
         : b(c0 + e) {
-        const std::size_t b1 = Two ? b + 1 : b;
-        i0 = bi[b], j0 = bj[b], i1 = bi[b1], j1 = bj[b1];
-        on0 = alive[b] != 0;
-        on1 = Two && alive[b1] != 0;
+        const std::size_t count = Full ? std::size_t(N) : m - e;
+        for (int l = 0; l < N; ++l) {
+            const std::size_t bl = b + (Full ? std::size_t(l) : std::min(std::size_t(l), count - 1));
+            k[l] = static_cast<std::uint32_t>(bl);
+            i[l] = bi[bl];
+            j[l] = bj[bl];
+            if ((Full || std::size_t(l) < count) && alive[bl] != 0) on |= 1u << l;
+        }
     }
-    [[nodiscard]] bool idle() const noexcept { return !on0 && !on1; }
+    [[nodiscard]] bool idle() const noexcept { return on == 0; }
+    [[nodiscard]] bool all_on() const noexcept { return Full && on == (N == 32 ? ~0u : (1u << N) - 1u); }
     [[nodiscard]] P own(const typename P::scalar* a) const noexcept {
-        if constexpr (Two) return P::load(a + b);
-        else return P(a[b]);
+        if constexpr (Full) return P::load(a + b);
+        else return P::gather(a, k);
     }
 };
 
-/// Runs `body(e, std::bool_constant<two>)` for the lane pairs e = 0, 2, ... of a chunk of m
-/// bonds: two = true for whole pairs, false for a last odd bond.
-template <class Body>
-FLOE_LANE_INLINE void for_lane_pairs(std::size_t m, Body&& body) {
+/// Runs `body(e, std::bool_constant<full>)` for the lane groups e = 0, N, 2N, ... of a chunk of
+/// m bonds: full = true for whole groups, false for a last short one.
+template <int N, class Body>
+FLOE_LANE_INLINE void for_lane_groups(std::size_t m, Body&& body) {
     std::size_t e = 0;
-    for (; e + 1 < m; e += 2) body(e, std::true_type{});
+    for (; e + std::size_t(N) <= m; e += std::size_t(N)) body(e, std::true_type{});
     if (e < m) body(e, std::false_type{});
 }
 
 /// The law's screen where it has one, else every lane may break.
 template <class Law, class V, int D>
-[[nodiscard]] inline auto may_break(const Law& law, const V (&n)[D], const V* c, const V* h) noexcept {
+[[nodiscard]] FLOE_LANE_INLINE auto may_break(const Law& law, const V (&n)[D], const V* c, const V* h) noexcept {
     if constexpr (requires { law.may_break(n, c, h); }) {
         return law.may_break(n, c, h);
     } else {
         if constexpr (std::is_floating_point_v<V>) return true;
-        else return V::mask::from(true, true);
+        else return V::mask::from_bits(~0u);
     }
 }
 
@@ -120,19 +128,20 @@ template <class S, int H, bool On>
 struct previous_history {};
 template <class S, int H>
 struct previous_history<S, H, true> {
-    alignas(16) S h[H][bond_chunk];
+    alignas(64) S h[H][bond_chunk];
 };
 
-/// The loop over bonds [lo, hi), two per iteration in the lanes of a `pack2` (lane l is bond
-/// b + l). Passes over chunks of bonds: the geometry; then the law's turn and increment and,
+/// The loop over bonds [lo, hi), N per iteration in the lanes of a `pack<S, N>` (lane l is
+/// bond b + l). Passes over chunks of bonds: the geometry; then the law's turn and increment and,
 /// in 2D in the same pass, in 3D in one more, its break test and the forces (reading back the
 /// history just stored, from L1).
-template <class Dim, class Law, class Sink, class OnBreak>
+template <int N, class Dim, class Law, class Sink, class OnBreak>
 void bond_forces_lanes(particle_store<Dim>& p, bond_store_of<Dim, Law>& bs, const Law& law, typename Dim::scalar dt,
                        std::size_t lo, std::size_t hi, Sink& sink, OnBreak& on_break) {
     using S = typename Dim::scalar;
-    using P = pack2<S>;
+    using P = pack<S, N>;
     using M = typename P::mask;
+    static_assert(bond_chunk % std::size_t(N) == 0, "a chunk holds whole lane groups");
     constexpr int D = Dim::dim, R = Dim::rot_dim;
     constexpr int C = Law::constant_count;
     constexpr int H = bond::history_size_of<Law, D>;
@@ -158,18 +167,18 @@ void bond_forces_lanes(particle_store<Dim>& p, bond_store_of<Dim, Law>& bs, cons
     for (int c = 0; c < R; ++c) w[c] = p.omega(c).data();
     const P pdt(dt), one(S(1));
 
-    alignas(16) S n_[D][bond_chunk], s_[bond_chunk], inv_len_[bond_chunk];
+    alignas(64) S n_[D][bond_chunk], s_[bond_chunk], inv_len_[bond_chunk];
     previous_history<S, H, Sink::tracks_energy> before; // the energy ledger's break_at_midpoint
 
     // the law's break test on the risky lanes, then the forces on the particles
     const auto finish = [&](const auto& lanes, std::size_t e, const P (&n)[D], const P* c, const P* h,
                             const bond::kinematics<P, D, R>& kin) {
-        const auto [b, i0, j0, i1, j1, on0, on1] = lanes;
-        bool apply[2] = {on0, on1};
-        const M risky = may_break(law, n, c, h) & M::from(on0, on1);
-        if (risky.any()) [[unlikely]] {
-            for (int l = 0; l < 2; ++l) {
-                if (!risky.lane(l)) continue;
+        const std::size_t b = lanes.b;
+        unsigned apply = lanes.on;
+        const unsigned risky = (may_break(law, n, c, h) & M::from_bits(lanes.on)).to_bits();
+        if (risky != 0) [[unlikely]] {
+            for (int l = 0; l < N; ++l) {
+                if (((risky >> l) & 1u) == 0) continue;
                 const std::size_t bl = b + std::size_t(l);
                 S nl[D], cl[C], hl[H];
                 for (int q = 0; q < D; ++q) nl[q] = n[q].lane(l);
@@ -182,11 +191,11 @@ void bond_forces_lanes(particle_store<Dim>& p, bond_store_of<Dim, Law>& bs, cons
                     for (int q = 0; q < H; ++q) his[q][bl] = S(0.5) * (before.h[q][el] + hl[q]);
                 }
                 on_break(bl, f.mode, f.sigma, f.tau);
-                apply[l] = false;
+                apply &= ~(1u << l);
             }
         }
         const P s = P::load(s_ + e);
-        const P ai = P::gather(rad, i0, i1) * s, aj = P::gather(rad, j0, j1) * s;
+        const P ai = P::gather(rad, lanes.i) * s, aj = P::gather(rad, lanes.j) * s;
         const bond::bond_force<P, D, R> f = law.force(kin, c, h);
         P fj[D], tj[R], ti[R];
         if constexpr (D == 2) { // -F_n n + F_t t; T_j = M - a_j F_t, T_i = -a_i F_t - M
@@ -203,56 +212,60 @@ void bond_forces_lanes(particle_store<Dim>& p, bond_store_of<Dim, Law>& bs, cons
                 ti[q] = -ai * nxf[q] - f.moment[q];
             }
         }
-        const std::size_t pi[2] = {i0, i1}, pj[2] = {j0, j1};
-        for (int l = 0; l < 2; ++l) {
-            if (!apply[l]) continue;
-            S fl[D], tjl[R], til[R];
-            for (int q = 0; q < D; ++q) fl[q] = fj[q].lane(l);
+        alignas(64) S fl[D][N], tjl[R][N], til[R][N];
+        for (int q = 0; q < D; ++q) fj[q].store(fl[q]);
+        for (int q = 0; q < R; ++q) {
+            tj[q].store(tjl[q]);
+            ti[q].store(til[q]);
+        }
+        for (int l = 0; l < N; ++l) {
+            if (((apply >> l) & 1u) == 0) continue;
+            S fo[D], tjo[R], tio[R];
+            for (int q = 0; q < D; ++q) fo[q] = fl[q][l];
             for (int q = 0; q < R; ++q) {
-                tjl[q] = tj[q].lane(l);
-                til[q] = ti[q].lane(l);
+                tjo[q] = tjl[q][l];
+                tio[q] = til[q][l];
             }
-            sink.bond(b + std::size_t(l), pi[l], pj[l], fl, tjl, til);
+            sink.bond(b + std::size_t(l), lanes.i[l], lanes.j[l], fo, tjo, tio);
         }
     };
 
     for (std::size_t c0 = lo; c0 < std::min(hi, nbonds); c0 += bond_chunk) {
         const std::size_t m = std::min({bond_chunk, nbonds - c0, hi - c0});
         // pass 1: geometry
-        for (std::size_t e = 0; e < m; e += 2) { // bonds c0 + e and c0 + e + 1 (the last one twice)
-            const std::size_t b = c0 + e, b1 = e + 1 < m ? b + 1 : b;
-            const std::size_t i0 = bi[b], j0 = bj[b], i1 = bi[b1], j1 = bj[b1];
+        for_lane_groups<N>(m, [&](std::size_t e, auto full) { // a short last group repeats its last bond
+            const bond_lanes<P, decltype(full)::value> lanes(c0, e, m, alive, bi, bj);
             P d[D];
-            for (int c = 0; c < D; ++c) d[c] = P::gather(x[c], j0, j1) - P::gather(x[c], i0, i1);
+            for (int c = 0; c < D; ++c) d[c] = P::gather(x[c], lanes.j) - P::gather(x[c], lanes.i);
             P dist2 = d[0] * d[0];
             for (int c = 1; c < D; ++c) dist2 = dist2 + d[c] * d[c];
             const P dist = sqrt(dist2);
-            const P rsum = P::gather(rad, i0, i1) + P::gather(rad, j0, j1);
+            const P rsum = P::gather(rad, lanes.i) + P::gather(rad, lanes.j);
             const P q = one / (dist * rsum);
             const P inv_dist = q * rsum;
             for (int c = 0; c < D; ++c) (d[c] * inv_dist).store(n_[c] + e);
             (dist2 * q).store(s_ + e); // |d| / (r_i + r_j)
             inv_dist.store(inv_len_ + e);
-        }
+        });
         // pass 2: kinematics, the law's turn and increment (and in 2D the rest)
-        for_lane_pairs(m, [&](std::size_t e, auto two) {
-            const bond_lanes<P, decltype(two)::value> lanes(c0, e, alive, bi, bj);
+        for_lane_groups<N>(m, [&](std::size_t e, auto full) {
+            const bond_lanes<P, decltype(full)::value> lanes(c0, e, m, alive, bi, bj);
             if (lanes.idle()) return;
-            const auto [b, i0, j0, i1, j1, on0, on1] = lanes;
+            const std::size_t b = lanes.b;
             const auto own = [&](const S* a) { return lanes.own(a); };
             bond::kinematics<P, D, R> kin;
             auto& n = kin.n;
             for (int c = 0; c < D; ++c) n[c] = P::load(n_[c] + e);
             const P s = P::load(s_ + e);
-            const P ai = P::gather(rad, i0, i1) * s, aj = P::gather(rad, j0, j1) * s;
+            const P ai = P::gather(rad, lanes.i) * s, aj = P::gather(rad, lanes.j) * s;
             P wi[R], wj[R], dv[D];
             for (int c = 0; c < R; ++c) {
-                wi[c] = P::gather(w[c], i0, i1);
-                wj[c] = P::gather(w[c], j0, j1);
+                wi[c] = P::gather(w[c], lanes.i);
+                wj[c] = P::gather(w[c], lanes.j);
                 kin.w_rel[c] = wj[c] - wi[c];
                 kin.w_sum[c] = wi[c] + wj[c];
             }
-            for (int c = 0; c < D; ++c) dv[c] = P::gather(v[c], j0, j1) - P::gather(v[c], i0, i1);
+            for (int c = 0; c < D; ++c) dv[c] = P::gather(v[c], lanes.j) - P::gather(v[c], lanes.i);
             kin.dt = pdt;
             if constexpr (D == 2) {
                 kin.u_n = stretch_rate(dv[0] * n[0] + dv[1] * n[1], dv[0] * dv[0] + dv[1] * dv[1], P::load(inv_len_ + e), pdt);
@@ -272,20 +285,19 @@ void bond_forces_lanes(particle_store<Dim>& p, bond_store_of<Dim, Law>& bs, cons
             if constexpr (Sink::tracks_energy)
                 for (int k = 0; k < H; ++k) h[k].store(before.h[k] + e);
             law.increment(kin, static_cast<const P*>(c), h);
-            for (int k = 0; k < H; ++k) {
-                if (on0 && on1) {
-                    h[k].store(his[k] + b);
-                } else {
-                    const int l = on0 ? 0 : 1;
-                    his[k][b + std::size_t(l)] = h[k].lane(l);
-                }
+            if (lanes.all_on()) {
+                for (int k = 0; k < H; ++k) h[k].store(his[k] + b);
+            } else {
+                for (int l = 0; l < N; ++l)
+                    if ((lanes.on >> l) & 1u)
+                        for (int k = 0; k < H; ++k) his[k][b + std::size_t(l)] = h[k].lane(l);
             }
             if constexpr (fused) finish(lanes, e, n, c, h, kin);
         });
         // pass 3 (3D): the break test and the forces, from the history just stored
         if constexpr (!fused) {
-            for_lane_pairs(m, [&](std::size_t e, auto two) {
-                const bond_lanes<P, decltype(two)::value> lanes(c0, e, alive, bi, bj);
+            for_lane_groups<N>(m, [&](std::size_t e, auto full) {
+                const bond_lanes<P, decltype(full)::value> lanes(c0, e, m, alive, bi, bj);
                 if (lanes.idle()) return;
                 bond::kinematics<P, D, R> kin;
                 for (int q = 0; q < D; ++q) kin.n[q] = P::load(n_[q] + e);
@@ -302,14 +314,15 @@ void bond_forces_lanes(particle_store<Dim>& p, bond_store_of<Dim, Law>& bs, cons
 
 } // namespace bond_loop_detail
 
-/// Updates the intact bonds of [lo, hi) (lo a multiple of `bond_chunk`, so the lanes pair the
-/// bonds as the whole loop does) and hands their forces and torques to `sink`; calls
+/// Updates the intact bonds of [lo, hi) (lo a multiple of `bond_chunk`, so the lanes group the
+/// bonds as the whole loop does), `floe::simd_lanes` bonds at a time, and hands their forces and torques to `sink`; calls
 /// `on_break(b, mode, sigma, tau)` for each bond that breaks, which must break it (now or
 /// before the bond is used again); its force is not handed on.
 template <class Dim, class Law, class Sink, class OnBreak>
 void bond_forces_range(particle_store<Dim>& p, bond_store_of<Dim, Law>& bs, const Law& law, typename Dim::scalar dt,
                        std::size_t lo, std::size_t hi, Sink& sink, OnBreak& on_break) {
-    bond_loop_detail::bond_forces_lanes<Dim, Law>(p, bs, law, dt, lo, hi, sink, on_break);
+    bond_loop_detail::bond_forces_lanes<simd_lanes<typename Dim::scalar>, Dim, Law>(p, bs, law, dt, lo, hi, sink,
+                                                                                   on_break);
 }
 
 /// Updates and applies every intact bond; calls `on_break(b, mode, sigma, tau)` for each bond

@@ -8,8 +8,8 @@
 /// Speed: the particle fields are read through raw pointers taken once (the store does not
 /// change size during the loop); 1/|d|, 1/(r_i + r_j) (for R* = r_i r_j / (r_i + r_j)) and
 /// m* = 1/(1/m_i + 1/m_j) come from one division; the touching pairs go through the stages
-/// described at `contact_forces_rows`, two at a time in the lanes of a `pack2`, the law's
-/// formulas included (they are templates over the lane type).
+/// described at `contact_forces_rows`, N at a time in the lanes of a `pack<S, N>` (N =
+/// `floe::simd_lanes<S>`), the law's formulas included (they are templates over the lane type).
 #pragma once
 
 #include <floe/concepts/contact_law.hpp>
@@ -38,33 +38,33 @@ template <class S>
     return s > S(0) ? S(1) / s : mi * mj / (mi + mj);
 }
 
-/// Touching pairs per chunk of the staged contact loop (even, for the two lanes); a chunk's
-/// scratch, about 20 values a pair, stays in L1.
+/// Touching pairs per chunk of the staged contact loop (a multiple of every lane count); a
+/// chunk's scratch, about 20 values a pair, stays in L1.
 inline constexpr std::size_t contact_chunk = 128;
 
 /// Scratch of one chunk: the touching pairs found by the first stage, their geometry and
-/// kinematics from the second, the law's H history entries and the force it returns. One extra
-/// entry, so the last lane pair of an odd chunk reads defined data.
-template <class S, int D, int R, int H, bool Couples>
+/// kinematics from the second, the law's H history entries and the force it returns. N extra
+/// entries, so the last lane group of a short chunk reads defined data.
+template <class S, int D, int R, int H, bool Couples, int N>
 struct contact_scratch {
-    static constexpr std::size_t n = contact_chunk + 2;
+    static constexpr std::size_t n = contact_chunk + std::size_t(N);
     std::uint32_t slot[n], first[n], second[n];
-    alignas(16) S d[D][n];
-    alignas(16) S dist2[n];
-    alignas(16) S nrm[D][n];
-    alignas(16) S ai[n];
-    alignas(16) S aj[n];
-    alignas(16) S delta[n];
-    alignas(16) S r_eff[n];
-    alignas(16) S m_eff[n];
-    alignas(16) S e_eff[n];
-    alignas(16) S g_eff[n];
-    alignas(16) S v_n[n];
-    alignas(16) S v_t[D][n];
-    alignas(16) S w_rel[R][n];
-    alignas(16) S hist[H > 0 ? H : 1][n];
-    alignas(16) S force[D][n];
-    alignas(16) S couple[Couples ? R : 1][n];
+    alignas(64) S d[D][n];
+    alignas(64) S dist2[n];
+    alignas(64) S nrm[D][n];
+    alignas(64) S ai[n];
+    alignas(64) S aj[n];
+    alignas(64) S delta[n];
+    alignas(64) S r_eff[n];
+    alignas(64) S m_eff[n];
+    alignas(64) S e_eff[n];
+    alignas(64) S g_eff[n];
+    alignas(64) S v_n[n];
+    alignas(64) S v_t[D][n];
+    alignas(64) S w_rel[R][n];
+    alignas(64) S hist[H > 0 ? H : 1][n];
+    alignas(64) S force[D][n];
+    alignas(64) S couple[Couples ? R : 1][n];
 };
 
 /// The law's history of every listed pair, one array per entry, by neighbour-list slot.
@@ -78,7 +78,7 @@ using contact_history =
 /// Stages over chunks of touching pairs, in list order (so forces add up in the order a single
 /// loop gives): 1. find the touching pairs (and clear the history of the others); 2. their
 /// geometry and kinematics; 3. the law's force; 4. the torques and the scatter, lane 0 first.
-/// Stages 2 to 4 take two pairs at a time in the lanes of a `pack2`. Each chain of square roots
+/// Stages 2 to 4 take N pairs at a time in the lanes of a `pack<S, N>`. Each chain of square roots
 /// and divisions (the geometry's; the law's, e.g. Hertz's coefficients, the spring's turn and the
 /// Coulomb cap) runs in a short loop of its own, which keeps several pairs in flight: in one
 /// loop with the gathers and the scatter, the 3D Hertz beam's step took 4 % longer.
@@ -86,15 +86,16 @@ using contact_history =
 /// This form covers the rows [row_lo, row_hi) of the list (the pairs whose first particle lies
 /// there) and hands each touching pair's force and torques to `sink` (force_sink.hpp): added to
 /// the particles at once, or kept per slot for a per-particle sum afterwards (threads).
-template <class Dim, class Law, class Sink>
-std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
+template <int N, class Dim, class Law, class Sink>
+std::size_t contact_forces_lanes(particle_store<Dim>& p, const Law& law,
                                 const neighbor::verlet_list<typename Dim::scalar, Dim::dim>& nl,
                                 contact_history<Dim, Law>& history,
                                 std::span<const pair_moduli<typename Dim::scalar>> moduli, std::size_t n_materials,
                                 typename Dim::scalar dt, std::span<const std::uint8_t> skip, std::size_t row_lo,
                                 std::size_t row_hi, Sink& sink) noexcept {
     using S = typename Dim::scalar;
-    using P = pack2<S>;
+    using P = pack<S, N>;
+    static_assert(contact_chunk % std::size_t(N) == 0, "a chunk holds whole lane groups");
     constexpr int D = Dim::dim;
     constexpr int R = Dim::rot_dim;
     constexpr int H = contact::history_size_of<Law, D, R>;
@@ -119,7 +120,7 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
     for (int c = 0; c < R; ++c) w[c] = p.omega(c).data();
     const P pdt(dt), zero(S(0)), one(S(1)), half(S(0.5));
     std::size_t touching = 0;
-    contact_scratch<S, D, R, H, couples> sc;
+    contact_scratch<S, D, R, H, couples, N> sc;
 
     // the energy ledger's tallies (Sink::tracks_energy), kept in lanes through a chunk: nothing
     // at a force evaluation without a step
@@ -130,34 +131,33 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
     // stages 2 and 3 on the m touching pairs gathered in sc
     const auto flush = [&](std::size_t m) {
         if (m == 0) return;
-        if (m % 2 != 0) { // pad with a copy of the last pair; its lane is never applied
-            sc.slot[m] = sc.slot[m - 1];
-            sc.first[m] = sc.first[m - 1];
-            sc.second[m] = sc.second[m - 1];
-            for (int c = 0; c < D; ++c) sc.d[c][m] = sc.d[c][m - 1];
-            for (int c = 0; c < H; ++c) sc.hist[c][m] = sc.hist[c][m - 1];
-            sc.dist2[m] = sc.dist2[m - 1];
+        for (std::size_t e = m; e % std::size_t(N) != 0; ++e) { // pad with copies of the last pair, never applied
+            sc.slot[e] = sc.slot[m - 1];
+            sc.first[e] = sc.first[m - 1];
+            sc.second[e] = sc.second[m - 1];
+            for (int c = 0; c < D; ++c) sc.d[c][e] = sc.d[c][m - 1];
+            for (int c = 0; c < H; ++c) sc.hist[c][e] = sc.hist[c][m - 1];
+            sc.dist2[e] = sc.dist2[m - 1];
         }
         // stage 2: geometry and kinematics; 1/|d|, 1/(r_i + r_j) and m* = 1/(1/m_i + 1/m_j)
         // from one division
-        for (std::size_t e = 0; e < m; e += 2) {
-            const std::size_t i0 = sc.first[e], i1 = sc.first[e + 1];
-            const std::size_t j0 = sc.second[e], j1 = sc.second[e + 1];
-            const P ri = P::gather(rad, i0, i1), rj = P::gather(rad, j0, j1);
+        for (std::size_t e = 0; e < m; e += std::size_t(N)) {
+            const std::uint32_t* const ii = sc.first + e;
+            const std::uint32_t* const jj = sc.second + e;
+            const P ri = P::gather(rad, ii), rj = P::gather(rad, jj);
             const P rsum = ri + rj;
             const P dist = sqrt(P::load(sc.dist2 + e));
-            const P ims = P::gather(im, i0, i1) + P::gather(im, j0, j1);
-            P inv_dist, inv_rsum, m_eff;
-            if ((ims > zero).lane(0) && (ims > zero).lane(1)) [[likely]] {
-                const P q = one / (dist * rsum * ims);
-                inv_dist = q * rsum * ims;
-                inv_rsum = q * dist * ims;
-                m_eff = q * dist * rsum;
-            } else { // a fixed or driven particle on both sides
-                inv_dist = one / dist;
-                inv_rsum = one / rsum;
-                m_eff = P(effective_mass(im[i0], im[j0], mass[i0], mass[j0]),
-                          effective_mass(im[i1], im[j1], mass[i1], mass[j1]));
+            const P ims = P::gather(im, ii) + P::gather(im, jj);
+            const auto movable = ims > zero;
+            const P q = one / (dist * rsum * ims);
+            P inv_dist = q * rsum * ims, inv_rsum = q * dist * ims, m_eff = q * dist * rsum;
+            if (!movable.all()) [[unlikely]] { // lanes with a fixed or driven particle on both sides
+                // lane by lane, so a pair's bits do not depend on the pairs beside it in the lanes
+                inv_dist = select(movable, inv_dist, one / dist);
+                inv_rsum = select(movable, inv_rsum, one / rsum);
+                m_eff = select(movable, m_eff, P::generate([&](int l) {
+                                   return effective_mass(im[ii[l]], im[jj[l]], mass[ii[l]], mass[jj[l]]);
+                               }));
             }
             P nrm[D];
             for (int c = 0; c < D; ++c) {
@@ -171,18 +171,19 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
             aj.store(sc.aj + e);
             (ri * rj * inv_rsum).store(sc.r_eff + e);
             m_eff.store(sc.m_eff + e);
-            const auto& mod0 = mods[std::size_t(mat[i0]) * n_materials + mat[j0]];
-            const auto& mod1 = mods[std::size_t(mat[i1]) * n_materials + mat[j1]];
-            P(mod0.e_eff, mod1.e_eff).store(sc.e_eff + e);
-            P(mod0.g_eff, mod1.g_eff).store(sc.g_eff + e);
+            for (int l = 0; l < N; ++l) {
+                const auto& mod = mods[std::size_t(mat[ii[l]]) * n_materials + mat[jj[l]]];
+                sc.e_eff[e + std::size_t(l)] = mod.e_eff;
+                sc.g_eff[e + std::size_t(l)] = mod.g_eff;
+            }
 
             // v_rel = dv - u x n with u = a_i w_i + a_j w_j
             P vrel[D];
-            for (int c = 0; c < D; ++c) vrel[c] = P::gather(v[c], j0, j1) - P::gather(v[c], i0, i1);
+            for (int c = 0; c < D; ++c) vrel[c] = P::gather(v[c], jj) - P::gather(v[c], ii);
             P wi[R], wj[R];
             for (int c = 0; c < R; ++c) {
-                wi[c] = P::gather(w[c], i0, i1);
-                wj[c] = P::gather(w[c], j0, j1);
+                wi[c] = P::gather(w[c], ii);
+                wj[c] = P::gather(w[c], jj);
                 (wj[c] - wi[c]).store(sc.w_rel[c] + e);
             }
             if constexpr (D == 2) {
@@ -203,8 +204,9 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
         }
         // stage 3: the law, in a short body of its own, so that the square roots and divisions
         // of several pairs are in flight at once
-        for (std::size_t e = 0; e < m; e += 2) {
-            const bool two = e + 1 < m;
+        for (std::size_t e = 0; e < m; e += std::size_t(N)) {
+            const int count = int(std::min(std::size_t(N), m - e));
+            const std::uint32_t* const kk = sc.slot + e;
             contact::kinematics<P, D, R> kin;
             for (int c = 0; c < D; ++c) {
                 kin.n[c] = P::load(sc.nrm[c] + e);
@@ -221,10 +223,10 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
             P h[H > 0 ? H : 1];
             for (int c = 0; c < H; ++c) h[c] = P::load(sc.hist[c] + e);
             const contact::contact_force<P, D, R> f = law.force(kin, h);
-            const std::size_t k0 = sc.slot[e], k1 = sc.slot[e + 1];
             for (int c = 0; c < H; ++c) {
-                hist[c][k0] = h[c].lane(0);
-                if (two) hist[c][k1] = h[c].lane(1);
+                alignas(64) S hl[N];
+                h[c].store(hl);
+                for (int l = 0; l < count; ++l) hist[c][kk[l]] = hl[l];
             }
             for (int c = 0; c < D; ++c) (f.normal * kin.n[c] + f.tangential[c]).store(sc.force[c] + e);
             if constexpr (couples)
@@ -236,38 +238,40 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
                 // step, less what the law's springs store more. Friction where the law says the
                 // pair slides, damping where it sticks.
                 auto& mem = *sink.memory;
-                const P valid(S(1), two ? S(1) : S(0));
+                const P valid = P::generate([count](int l) { return l < count ? S(1) : S(0); });
+                // the memory of lane l is mem[kk[l]]; a short group writes its own lanes only
+                const auto keep = [&](S* mem_of, const P& now) {
+                    alignas(64) S nl[N];
+                    now.store(nl);
+                    for (int l = 0; l < count; ++l) mem_of[kk[l]] = nl[l];
+                };
                 S* const mem_fd = mem.fd.data();
-                damped = damped - half * (P::gather(mem_fd, k0, k1) + f.damping) * kin.v_n * pdt * tally * valid;
-                mem_fd[k0] = f.damping.lane(0);
-                if (two) mem_fd[k1] = f.damping.lane(1);
+                damped = damped - half * (P::gather(mem_fd, kk) + f.damping) * kin.v_n * pdt * tally * valid;
+                keep(mem_fd, f.damping);
                 P work = zero;
                 for (int c = 0; c < D; ++c) {
                     S* const prev = mem.ft[std::size_t(c)].data();
-                    work = work + (P::gather(prev, k0, k1) + f.tangential[c]) * kin.v_t[c];
-                    prev[k0] = f.tangential[c].lane(0);
-                    if (two) prev[k1] = f.tangential[c].lane(1);
+                    work = work + (P::gather(prev, kk) + f.tangential[c]) * kin.v_t[c];
+                    keep(prev, f.tangential[c]);
                 }
                 if constexpr (couples)
                     for (int c = 0; c < R; ++c) {
                         S* const prev = mem.couple[std::size_t(c)].data();
-                        work = work + (P::gather(prev, k0, k1) + f.couple[c]) * kin.w_rel[c];
-                        prev[k0] = f.couple[c].lane(0);
-                        if (two) prev[k1] = f.couple[c].lane(1);
+                        work = work + (P::gather(prev, kk) + f.couple[c]) * kin.w_rel[c];
+                        keep(prev, f.couple[c]);
                     }
                 const P spring = contact::spring_energy_of(law, kin, static_cast<const P*>(h));
                 S* const stored = mem.spring.data();
-                const P lost = (-half * work * pdt - (spring - P::gather(stored, k0, k1))) * tally * valid;
-                stored[k0] = spring.lane(0);
-                if (two) stored[k1] = spring.lane(1);
+                const P lost = (-half * work * pdt - (spring - P::gather(stored, kk))) * tally * valid;
+                keep(stored, spring);
                 const P slid = select(f.sliding, lost, zero);
                 slid_off = slid_off + slid;
                 damped = damped + (lost - slid);
             }
         }
         // stage 4: torques, and the force and torques to the sink, lane 0 first
-        for (std::size_t e = 0; e < m; e += 2) {
-            const bool two = e + 1 < m;
+        for (std::size_t e = 0; e < m; e += std::size_t(N)) {
+            const int count = int(std::min(std::size_t(N), m - e));
             P nrm[D], fj[D];
             for (int c = 0; c < D; ++c) {
                 nrm[c] = P::load(sc.nrm[c] + e);
@@ -294,15 +298,21 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
                     ti[c] = ti[c] + cp; // the sink applies -ti and -tj
                     tj[c] = tj[c] - cp;
                 }
-            for (int l = 0; l < (two ? 2 : 1); ++l) {
-                const std::size_t k = sc.slot[e + std::size_t(l)];
-                S fl[D], til[R], tjl[R];
-                for (int c = 0; c < D; ++c) fl[c] = fj[c].lane(l);
+            alignas(64) S fl[D][N], til[R][N], tjl[R][N];
+            for (int c = 0; c < D; ++c) fj[c].store(fl[c]);
+            for (int c = 0; c < R; ++c) {
+                ti[c].store(til[c]);
+                tj[c].store(tjl[c]);
+            }
+            for (int l = 0; l < count; ++l) {
+                const std::size_t el = e + std::size_t(l);
+                S fo[D], tio[R], tjo[R];
+                for (int c = 0; c < D; ++c) fo[c] = fl[c][l];
                 for (int c = 0; c < R; ++c) {
-                    til[c] = ti[c].lane(l);
-                    tjl[c] = tj[c].lane(l);
+                    tio[c] = til[c][l];
+                    tjo[c] = tjl[c][l];
                 }
-                sink.contact(k, sc.first[e + std::size_t(l)], sc.second[e + std::size_t(l)], fl, til, tjl);
+                sink.contact(sc.slot[el], sc.first[el], sc.second[el], fo, tio, tjo);
             }
         }
     };
@@ -347,11 +357,25 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
     }
     flush(m);
     touching += m;
-    if constexpr (Sink::tracks_energy) {
-        sink.damping += double(damped.lane(0)) + double(damped.lane(1));
-        sink.friction += double(slid_off.lane(0)) + double(slid_off.lane(1));
-    }
+    if constexpr (Sink::tracks_energy)
+        for (int l = 0; l < N; ++l) {
+            sink.damping += double(damped.lane(l));
+            sink.friction += double(slid_off.lane(l));
+        }
     return touching;
+}
+
+/// `contact_forces_lanes` at the width of the compile target, `floe::simd_lanes<S>` pairs at a
+/// time.
+template <class Dim, class Law, class Sink>
+std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
+                                const neighbor::verlet_list<typename Dim::scalar, Dim::dim>& nl,
+                                contact_history<Dim, Law>& history,
+                                std::span<const pair_moduli<typename Dim::scalar>> moduli, std::size_t n_materials,
+                                typename Dim::scalar dt, std::span<const std::uint8_t> skip, std::size_t row_lo,
+                                std::size_t row_hi, Sink& sink) noexcept {
+    return contact_forces_lanes<simd_lanes<typename Dim::scalar>>(p, law, nl, history, moduli, n_materials, dt, skip,
+                                                                  row_lo, row_hi, sink);
 }
 
 /// Every row of the list, forces and torques added to the particles at once.

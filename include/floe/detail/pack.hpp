@@ -1,202 +1,188 @@
 // SPDX-License-Identifier: MIT
 /// @file
-/// `pack2<S>`: two lanes of a scalar, for the pair and bond loops that handle two pairs (or
-/// bonds) per iteration. Every operation is the lane-wise IEEE operation (+, -, *, /, sqrt are
+/// `pack<S, N>`: N lanes of a scalar, for the pair and bond loops that handle N pairs (or bonds)
+/// per iteration. Every operation is the lane-wise IEEE operation (+, -, *, /, sqrt are
 /// correctly rounded), so a lane gives bit for bit what the scalar code gives; the packed form
-/// only halves the instruction count and, on SSE2, the cost of the square roots and divisions
-/// (one sqrtpd costs what one sqrtsd does).
+/// divides the instruction count by N, and with it the cost of the square roots and divisions
+/// (one vsqrtpd of a full register costs about what a few scalar ones do).
 ///
-/// With SSE2 (every x86-64 target) `pack2<double>` is one `__m128d` and `pack2<float>` the low
-/// half of an `__m128`; other scalars and targets get the plain two-element fallback.
+/// Built on `std::experimental::simd` (the Parallelism TS 2, in libstdc++ since GCC 11): with
+/// `simd_abi::deduce_t<S, N>` a width the target has in one register is that register (SSE2:
+/// 2 doubles, 4 floats; AVX2: 4 and 8; AVX-512: 8 and 16), any other width a fixed-size
+/// emulation with the same lane-wise results (the tests run every width in one build). The
+/// width of the loops is `native_pack<S>`, `floe::simd_lanes<S>` lanes (core/simd.hpp): the
+/// compile target picks it, FLOE_SIMD sets the target in floe's own builds.
 ///
-/// Masks: comparisons give a `pack2_mask<S>`; `select(m, a, b)` takes a where m is set.
+/// Why the TS rather than xsimd or Highway: it ships with the compiler floe already needs (no
+/// dependency), it is the form C++26 standardises (std::simd), it covers every x86 level and
+/// other targets alike, and the loops need only arithmetic, sqrt, comparisons, masks and lane
+/// access, which it has; gathers are written lane by lane (the compiler turns them into
+/// inserts, which on this machine's Zen 4 are as fast as its gather instruction).
+///
+/// Masks: comparisons give a `pack_mask<S, N>`; `select(m, a, b)` takes a where m is set.
 #pragma once
+
+#include <floe/core/simd.hpp>
 
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <experimental/simd>
+#include <type_traits>
+#include <utility>
 
-#if defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2)
-#include <emmintrin.h>
-#define FLOE_PACK2_SSE2 1
+#if defined(__SSE2__) || defined(_M_X64)
+#include <immintrin.h>
+#define FLOE_PACK_X86 1
 #else
-#define FLOE_PACK2_SSE2 0
+#define FLOE_PACK_X86 0
+#endif
+
+/// Pack operations inline into the loops (a call would pass the lanes through memory).
+#if defined(__GNUC__) || defined(__clang__)
+#define FLOE_PACK_INLINE [[gnu::always_inline]] inline
+#else
+#define FLOE_PACK_INLINE inline
 #endif
 
 namespace floe::detail {
 
-/// Lane-wise mask of a `pack2<S>` comparison.
-template <class S>
-struct pack2_mask {
-    bool bits[2];
-    [[nodiscard]] bool lane(int l) const noexcept { return bits[l]; }
-    [[nodiscard]] bool any() const noexcept { return bits[0] || bits[1]; }
-    friend bool any(pack2_mask a) noexcept { return a.any(); }
-    friend pack2_mask operator&(pack2_mask a, pack2_mask b) noexcept { return {{a.bits[0] && b.bits[0], a.bits[1] && b.bits[1]}}; }
-    friend pack2_mask operator|(pack2_mask a, pack2_mask b) noexcept { return {{a.bits[0] || b.bits[0], a.bits[1] || b.bits[1]}}; }
-    [[nodiscard]] static pack2_mask from(bool a, bool b) noexcept { return {{a, b}}; }
+namespace stdx = std::experimental;
+
+/// Lane-wise mask of a `pack<S, N>` comparison.
+template <class S, int N>
+struct pack_mask {
+    using simd_mask = stdx::simd_mask<S, stdx::simd_abi::deduce_t<S, N>>;
+    static constexpr int lanes = N;
+    simd_mask bits;
+
+    [[nodiscard]] bool lane(int l) const noexcept { return bits[std::size_t(l)]; }
+    [[nodiscard]] bool any() const noexcept { return stdx::any_of(bits); }
+    [[nodiscard]] bool all() const noexcept { return stdx::all_of(bits); }
+    /// Bit l set where lane l is.
+    [[nodiscard]] unsigned to_bits() const noexcept {
+        unsigned out = 0;
+        for (int l = 0; l < N; ++l) out |= unsigned(bits[std::size_t(l)]) << l;
+        return out;
+    }
+    friend bool any(pack_mask a) noexcept { return a.any(); }
+    friend pack_mask operator&(pack_mask a, pack_mask b) noexcept { return {a.bits && b.bits}; }
+    friend pack_mask operator|(pack_mask a, pack_mask b) noexcept { return {a.bits || b.bits}; }
+    /// Lane l set where bit l of `b` is.
+    [[nodiscard]] static pack_mask from_bits(unsigned b) noexcept {
+        bool v[N];
+        for (int l = 0; l < N; ++l) v[l] = ((b >> l) & 1u) != 0;
+        return {simd_mask(v, stdx::element_aligned)};
+    }
+    /// The lanes, one bool each.
+    template <class... B>
+        requires(sizeof...(B) == std::size_t(N))
+    [[nodiscard]] static pack_mask from(B... b) noexcept {
+        const bool v[N] = {bool(b)...};
+        return {simd_mask(v, stdx::element_aligned)};
+    }
 };
 
-/// Two lanes of S (portable fallback).
-template <class S>
-struct pack2 {
+/// N lanes of S.
+template <class S, int N>
+struct pack {
     using scalar = S;
-    using mask = pack2_mask<S>;
-    S raw[2];
+    using mask = pack_mask<S, N>;
+    using simd = stdx::simd<S, stdx::simd_abi::deduce_t<S, N>>;
+    static constexpr int lanes = N;
+    simd raw;
 
-    pack2() noexcept = default;
-    pack2(S a) noexcept : raw{a, a} {} // NOLINT: a scalar broadcasts, so `p * S(2)` reads as maths
-    pack2(S a, S b) noexcept : raw{a, b} {}
-    /// Lanes p[0], p[1].
-    [[nodiscard]] static pack2 load(const S* p) noexcept { return {p[0], p[1]}; }
-    /// Lanes p[i], p[j].
-    [[nodiscard]] static pack2 gather(const S* p, std::size_t i, std::size_t j) noexcept { return {p[i], p[j]}; }
-    void store(S* p) const noexcept {
-        p[0] = raw[0];
-        p[1] = raw[1];
+    pack() noexcept = default;
+    pack(simd x) noexcept : raw(x) {}
+    pack(S a) noexcept : raw(a) {} // NOLINT: a scalar broadcasts, so `p * S(2)` reads as maths
+    /// The lanes, one value each.
+    template <class... T>
+        requires(N > 1 && sizeof...(T) == std::size_t(N) && (std::is_same_v<T, S> && ...))
+    pack(T... a) noexcept {
+        const S v[N] = {a...};
+        raw = simd(v, stdx::element_aligned);
     }
-    [[nodiscard]] S lane(int l) const noexcept { return raw[l]; }
-
-    friend pack2 operator+(pack2 a, pack2 b) noexcept { return {a.raw[0] + b.raw[0], a.raw[1] + b.raw[1]}; }
-    friend pack2 operator-(pack2 a, pack2 b) noexcept { return {a.raw[0] - b.raw[0], a.raw[1] - b.raw[1]}; }
-    friend pack2 operator*(pack2 a, pack2 b) noexcept { return {a.raw[0] * b.raw[0], a.raw[1] * b.raw[1]}; }
-    friend pack2 operator/(pack2 a, pack2 b) noexcept { return {a.raw[0] / b.raw[0], a.raw[1] / b.raw[1]}; }
-    friend pack2 operator-(pack2 a) noexcept { return {-a.raw[0], -a.raw[1]}; }
-    friend pack2_mask<S> operator<(pack2 a, pack2 b) noexcept { return {{a.raw[0] < b.raw[0], a.raw[1] < b.raw[1]}}; }
-    friend pack2_mask<S> operator>(pack2 a, pack2 b) noexcept { return {{a.raw[0] > b.raw[0], a.raw[1] > b.raw[1]}}; }
-    friend pack2_mask<S> operator<=(pack2 a, pack2 b) noexcept { return {{a.raw[0] <= b.raw[0], a.raw[1] <= b.raw[1]}}; }
-    friend pack2_mask<S> operator!=(pack2 a, pack2 b) noexcept { return {{a.raw[0] != b.raw[0], a.raw[1] != b.raw[1]}}; }
-    friend pack2 sqrt(pack2 a) noexcept { return {std::sqrt(a.raw[0]), std::sqrt(a.raw[1])}; }
-    friend pack2 abs(pack2 a) noexcept { return {std::abs(a.raw[0]), std::abs(a.raw[1])}; }
-    /// |mag| with the sign of sgn.
-    friend pack2 copysign(pack2 mag, pack2 sgn) noexcept {
-        return {std::copysign(mag.raw[0], sgn.raw[0]), std::copysign(mag.raw[1], sgn.raw[1])};
+    /// Lane l = f(l).
+    template <class F>
+    [[nodiscard]] static pack generate(F&& f) noexcept {
+        return simd([&f](auto l) { return S(f(int(l))); });
     }
-    friend pack2 select(pack2_mask<S> m, pack2 a, pack2 b) noexcept {
-        return {m.bits[0] ? a.raw[0] : b.raw[0], m.bits[1] ? a.raw[1] : b.raw[1]};
-    }
-};
-
-#if FLOE_PACK2_SSE2
-
-template <>
-struct pack2_mask<double> {
-    __m128d bits;
-    [[nodiscard]] bool lane(int l) const noexcept { return (_mm_movemask_pd(bits) >> l) & 1; }
-    [[nodiscard]] bool any() const noexcept { return _mm_movemask_pd(bits) != 0; }
-    friend bool any(pack2_mask a) noexcept { return a.any(); }
-    friend pack2_mask operator&(pack2_mask a, pack2_mask b) noexcept { return {_mm_and_pd(a.bits, b.bits)}; }
-    friend pack2_mask operator|(pack2_mask a, pack2_mask b) noexcept { return {_mm_or_pd(a.bits, b.bits)}; }
-    [[nodiscard]] static pack2_mask from(bool a, bool b) noexcept {
-        return {_mm_castsi128_pd(_mm_set_epi64x(b ? -1 : 0, a ? -1 : 0))};
-    }
-};
-
-/// Two doubles in one SSE2 register.
-template <>
-struct pack2<double> {
-    using scalar = double;
-    using mask = pack2_mask<double>;
-    __m128d raw;
-
-    pack2() noexcept = default;
-    pack2(__m128d x) noexcept : raw(x) {}
-    pack2(double a) noexcept : raw(_mm_set1_pd(a)) {} // NOLINT: broadcast, as in the fallback
-    pack2(double a, double b) noexcept : raw(_mm_set_pd(b, a)) {}
-    [[nodiscard]] static pack2 load(const double* p) noexcept { return _mm_loadu_pd(p); }
-    [[nodiscard]] static pack2 gather(const double* p, std::size_t i, std::size_t j) noexcept {
-        return _mm_loadh_pd(_mm_load_sd(p + i), p + j);
-    }
-    void store(double* p) const noexcept { _mm_storeu_pd(p, raw); }
-    [[nodiscard]] double lane(int l) const noexcept {
-        return l == 0 ? _mm_cvtsd_f64(raw) : _mm_cvtsd_f64(_mm_unpackhi_pd(raw, raw));
-    }
-
-    friend pack2 operator+(pack2 a, pack2 b) noexcept { return _mm_add_pd(a.raw, b.raw); }
-    friend pack2 operator-(pack2 a, pack2 b) noexcept { return _mm_sub_pd(a.raw, b.raw); }
-    friend pack2 operator*(pack2 a, pack2 b) noexcept { return _mm_mul_pd(a.raw, b.raw); }
-    friend pack2 operator/(pack2 a, pack2 b) noexcept { return _mm_div_pd(a.raw, b.raw); }
-    friend pack2 operator-(pack2 a) noexcept { return _mm_xor_pd(a.raw, _mm_set1_pd(-0.0)); }
-    friend pack2_mask<double> operator<(pack2 a, pack2 b) noexcept { return {_mm_cmplt_pd(a.raw, b.raw)}; }
-    friend pack2_mask<double> operator>(pack2 a, pack2 b) noexcept { return {_mm_cmpgt_pd(a.raw, b.raw)}; }
-    friend pack2_mask<double> operator<=(pack2 a, pack2 b) noexcept { return {_mm_cmple_pd(a.raw, b.raw)}; }
-    friend pack2_mask<double> operator!=(pack2 a, pack2 b) noexcept { return {_mm_cmpneq_pd(a.raw, b.raw)}; }
-    friend pack2 sqrt(pack2 a) noexcept { return _mm_sqrt_pd(a.raw); }
-    friend pack2 abs(pack2 a) noexcept { return _mm_andnot_pd(_mm_set1_pd(-0.0), a.raw); }
-    friend pack2 copysign(pack2 mag, pack2 sgn) noexcept {
-        const __m128d sign = _mm_set1_pd(-0.0);
-        return _mm_or_pd(_mm_andnot_pd(sign, mag.raw), _mm_and_pd(sign, sgn.raw));
-    }
-    friend pack2 select(pack2_mask<double> m, pack2 a, pack2 b) noexcept {
-        return _mm_or_pd(_mm_and_pd(m.bits, a.raw), _mm_andnot_pd(m.bits, b.raw));
-    }
-};
-
-template <>
-struct pack2_mask<float> {
-    __m128 bits;
-    [[nodiscard]] bool lane(int l) const noexcept { return (_mm_movemask_ps(bits) >> l) & 1; }
-    [[nodiscard]] bool any() const noexcept { return (_mm_movemask_ps(bits) & 3) != 0; }
-    friend bool any(pack2_mask a) noexcept { return a.any(); }
-    friend pack2_mask operator&(pack2_mask a, pack2_mask b) noexcept { return {_mm_and_ps(a.bits, b.bits)}; }
-    friend pack2_mask operator|(pack2_mask a, pack2_mask b) noexcept { return {_mm_or_ps(a.bits, b.bits)}; }
-    [[nodiscard]] static pack2_mask from(bool a, bool b) noexcept {
-        const int x = a ? -1 : 0, y = b ? -1 : 0;
-        return {_mm_castsi128_ps(_mm_setr_epi32(x, y, x, y))};
-    }
-};
-
-/// Two floats in the low half of an SSE register; the high half holds a copy of them, so it
-/// never computes on stale data (no spurious NaN or denormal operands).
-template <>
-struct pack2<float> {
-    using scalar = float;
-    using mask = pack2_mask<float>;
-    __m128 raw;
-
-    pack2() noexcept = default;
-    pack2(__m128 x) noexcept : raw(x) {}
-    pack2(float a) noexcept : raw(_mm_set1_ps(a)) {} // NOLINT: broadcast, as in the fallback
-    pack2(float a, float b) noexcept : raw(_mm_setr_ps(a, b, a, b)) {}
-    [[nodiscard]] static pack2 load(const float* p) noexcept {
-        const __m128 lo = _mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(p));
-        return _mm_movelh_ps(lo, lo);
-    }
-    [[nodiscard]] static pack2 gather(const float* p, std::size_t i, std::size_t j) noexcept {
-        const __m128 lo = _mm_unpacklo_ps(_mm_load_ss(p + i), _mm_load_ss(p + j));
-        return _mm_movelh_ps(lo, lo);
-    }
-    void store(float* p) const noexcept { _mm_storel_pi(reinterpret_cast<__m64*>(p), raw); }
-    [[nodiscard]] float lane(int l) const noexcept {
-        return l == 0 ? _mm_cvtss_f32(raw) : _mm_cvtss_f32(_mm_shuffle_ps(raw, raw, _MM_SHUFFLE(1, 1, 1, 1)));
-    }
-
-    friend pack2 operator+(pack2 a, pack2 b) noexcept { return _mm_add_ps(a.raw, b.raw); }
-    friend pack2 operator-(pack2 a, pack2 b) noexcept { return _mm_sub_ps(a.raw, b.raw); }
-    friend pack2 operator*(pack2 a, pack2 b) noexcept { return _mm_mul_ps(a.raw, b.raw); }
-    friend pack2 operator/(pack2 a, pack2 b) noexcept { return _mm_div_ps(a.raw, b.raw); }
-    friend pack2 operator-(pack2 a) noexcept { return _mm_xor_ps(a.raw, _mm_set1_ps(-0.0f)); }
-    friend pack2_mask<float> operator<(pack2 a, pack2 b) noexcept { return {_mm_cmplt_ps(a.raw, b.raw)}; }
-    friend pack2_mask<float> operator>(pack2 a, pack2 b) noexcept { return {_mm_cmpgt_ps(a.raw, b.raw)}; }
-    friend pack2_mask<float> operator<=(pack2 a, pack2 b) noexcept { return {_mm_cmple_ps(a.raw, b.raw)}; }
-    friend pack2_mask<float> operator!=(pack2 a, pack2 b) noexcept { return {_mm_cmpneq_ps(a.raw, b.raw)}; }
-    friend pack2 sqrt(pack2 a) noexcept { return _mm_sqrt_ps(a.raw); }
-    friend pack2 abs(pack2 a) noexcept { return _mm_andnot_ps(_mm_set1_ps(-0.0f), a.raw); }
-    friend pack2 copysign(pack2 mag, pack2 sgn) noexcept {
-        const __m128 sign = _mm_set1_ps(-0.0f);
-        return _mm_or_ps(_mm_andnot_ps(sign, mag.raw), _mm_and_ps(sign, sgn.raw));
-    }
-    friend pack2 select(pack2_mask<float> m, pack2 a, pack2 b) noexcept {
-        return _mm_or_ps(_mm_and_ps(m.bits, a.raw), _mm_andnot_ps(m.bits, b.raw));
-    }
-};
-
+    /// Lanes p[0], ..., p[N - 1].
+    [[nodiscard]] static pack load(const S* p) noexcept { return simd(p, stdx::element_aligned); }
+    /// Lanes p[idx[0]], ..., p[idx[N - 1]]: N loads put into the register lane by lane (on x86
+    /// at the native widths: `_mm*_setr_*`, which the compiler turns into loads and inserts; the
+    /// gather instructions of AVX2 and AVX-512 are slower than that on Zen 4, and a store of the
+    /// lanes to memory and a load of the vector stall on store forwarding).
+    template <class I>
+        requires std::is_integral_v<I>
+    [[nodiscard]] FLOE_PACK_INLINE static pack gather(const S* p, const I* idx) noexcept {
+#if FLOE_PACK_X86
+        const auto at = [p, idx](int l) { return p[idx[l]]; };
+        if constexpr (std::is_same_v<S, double> && N == 2)
+            return simd(_mm_loadh_pd(_mm_load_sd(p + idx[0]), p + idx[1]));
+        if constexpr (std::is_same_v<S, float> && N == 4) return simd(_mm_setr_ps(at(0), at(1), at(2), at(3)));
+#if defined(__AVX__)
+        if constexpr (std::is_same_v<S, double> && N == 4) return simd(_mm256_setr_pd(at(0), at(1), at(2), at(3)));
+        if constexpr (std::is_same_v<S, float> && N == 8)
+            return simd(_mm256_setr_ps(at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7)));
 #endif
+#if defined(__AVX512F__)
+        if constexpr (std::is_same_v<S, double> && N == 8)
+            return simd(_mm512_setr_pd(at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7)));
+        if constexpr (std::is_same_v<S, float> && N == 16)
+            return simd(_mm512_setr_ps(at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7), at(8), at(9), at(10),
+                                       at(11), at(12), at(13), at(14), at(15)));
+#endif
+#endif
+        alignas(64) S v[N];
+        for (int l = 0; l < N; ++l) v[l] = p[idx[l]];
+        return simd(v, stdx::element_aligned);
+    }
+    /// Lanes p[i...] (one index a lane).
+    template <class... I>
+        requires(sizeof...(I) == std::size_t(N) && (std::is_integral_v<I> && ...))
+    [[nodiscard]] static pack gather(const S* p, I... i) noexcept {
+        const std::size_t idx[N] = {std::size_t(i)...};
+        return gather(p, idx);
+    }
+    /// Writes the N lanes to p[0], ..., p[N - 1].
+    void store(S* p) const noexcept { raw.copy_to(p, stdx::element_aligned); }
+    [[nodiscard]] S lane(int l) const noexcept { return raw[std::size_t(l)]; }
 
-/// a^b lane by lane (std::pow: no packed form; laws that need it pay for two calls).
+    friend pack operator+(pack a, pack b) noexcept { return a.raw + b.raw; }
+    friend pack operator-(pack a, pack b) noexcept { return a.raw - b.raw; }
+    friend pack operator*(pack a, pack b) noexcept { return a.raw * b.raw; }
+    friend pack operator/(pack a, pack b) noexcept { return a.raw / b.raw; }
+    friend pack operator-(pack a) noexcept { return -a.raw; }
+    friend mask operator<(pack a, pack b) noexcept { return {a.raw < b.raw}; }
+    friend mask operator>(pack a, pack b) noexcept { return {a.raw > b.raw}; }
+    friend mask operator<=(pack a, pack b) noexcept { return {a.raw <= b.raw}; }
+    friend mask operator!=(pack a, pack b) noexcept { return {a.raw != b.raw}; }
+    friend pack sqrt(pack a) noexcept { return stdx::sqrt(a.raw); }
+    friend pack abs(pack a) noexcept { return stdx::abs(a.raw); }
+    /// |mag| with the sign of sgn.
+    friend pack copysign(pack mag, pack sgn) noexcept { return stdx::copysign(mag.raw, sgn.raw); }
+    friend pack select(mask m, pack a, pack b) noexcept {
+        simd r = b.raw;
+        stdx::where(m.bits, r) = a.raw;
+        return r;
+    }
+};
+
+/// Two lanes (the width of SSE2 doubles).
 template <class S>
-[[nodiscard]] inline pack2<S> pow(pack2<S> a, pack2<S> b) noexcept {
-    return pack2<S>(std::pow(a.lane(0), b.lane(0)), std::pow(a.lane(1), b.lane(1)));
+using pack2 = pack<S, 2>;
+template <class S>
+using pack2_mask = pack_mask<S, 2>;
+
+/// The lanes of the loops at this compile target: one native register.
+template <class S>
+using native_pack = pack<S, simd_lanes<S>>;
+
+/// a^b lane by lane (std::pow: no packed form; laws that need it pay for N calls).
+template <class S, int N>
+[[nodiscard]] inline pack<S, N> pow(pack<S, N> a, pack<S, N> b) noexcept {
+    return pack<S, N>::generate([&](int l) { return std::pow(a.lane(l), b.lane(l)); });
 }
 
 } // namespace floe::detail
