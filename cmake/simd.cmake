@@ -21,6 +21,11 @@
 # have FMA in their baseline, such as AArch64) GCC would otherwise fuse a*b+c
 # into one rounding where it sees fit, differently at each level and
 # vectorisation, so the same scene would give other bits at another level.
+# GCC 12's straight-line (SLP) vectoriser still forms fused multiply-adds
+# (vfmaddsub, from an a*b - c beside an a*b + c) with -ffp-contract=off, so
+# the FMA levels also get -fno-tree-slp-vectorize on GCC (the kernels are
+# vectorised by hand, the integrator by the loop vectoriser: measured, the
+# bending step is no slower without SLP).
 
 include(CheckCXXCompilerFlag)
 include(CheckCXXSourceCompiles)
@@ -148,6 +153,9 @@ set(FLOE_SIMD_FLAGS ${floe_simd_flags_${FLOE_SIMD_LEVEL}})
 check_cxx_compiler_flag(-ffp-contract=off FLOE_SIMD_FP_CONTRACT_OFF)
 if(FLOE_SIMD_FP_CONTRACT_OFF)
   list(APPEND FLOE_SIMD_FLAGS -ffp-contract=off)
+endif()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND FLOE_SIMD_LEVEL MATCHES "^avx")
+  list(APPEND FLOE_SIMD_FLAGS -fno-tree-slp-vectorize)
 endif()
 
 list(JOIN FLOE_SIMD_FLAGS " " floe_simd_text)
