@@ -219,7 +219,8 @@ inline std::vector<row> run_knobs(runner& runs, const sweep& sw, const std::vect
     {
         std::map<std::string, int> distinct;
         for (const auto k : scenes)
-            for (const auto& p : sw.plan) distinct[key(k, p.s)] = 1;
+            for (const auto& p : sw.plan)
+                if (p.knob != "drive" || sw.drive_at(k, p.s.d)) distinct[key(k, p.s)] = 1;
         runs.plan(distinct.size());
     }
     std::vector<row> rows;
@@ -242,6 +243,7 @@ inline std::vector<row> run_knobs(runner& runs, const sweep& sw, const std::vect
         const outcome& finest_r = runs.get(k, finest, base);
         for (const auto& p : sw.plan) {
             if (p.knob == "base" || p.knob == "reference") continue;
+            if (p.knob == "drive" && !sw.drive_at(k, p.s.d)) continue;
             if (p.knob == "size") add(p.knob, p.value, p.s, finest_r, p.s.d == sw.sizes.back());
             else if (p.knob == "drive") // against the constant drive at the same size
                 add(p.knob, p.value, p.s, runs.get(k, sw.with([&](setting& s) { s.d = p.s.d; }), base), !p.s.adaptive);

@@ -140,6 +140,7 @@ inline void print_help(const char* prog) {
                "  --out DIR      write DIR/trade-offs.md and DIR/trade-offs/ [docs]\n"
                "  --sizes LIST   particle sizes of the size knob, m, comma-separated [0.02,0.01,0.005,0.0025]\n"
                "  --drive-sizes LIST  sizes at which the adaptive drive runs beside the constant one [the --sizes]\n"
+               "  --drive-sizes-compression LIST  the same for compression alone [those of --drive-sizes not below --d]\n"
                "  --d D          particle size of the base setting, m (for quick checks of the pipeline) [0.01]\n"
                "  --max-time T   simulated time limit at 0.002 m/s, s, scaled with 1/speed [5]\n"
                "  --scene S      bending, compression or both [both]\n"
@@ -158,6 +159,10 @@ struct options {
     bool quick = false;
     std::vector<double> sizes{0.02, 0.01, 0.005, 0.0025}; ///< of the size knob, largest first, with the base's
     std::vector<double> drive_sizes; ///< of the drive knob, largest first (empty: `sizes`)
+    /// The drive knob's in compression (empty: those of `drive_sizes` not below the base's): there
+    /// bonds start breaking early and the drive then runs at the base speed, so it gains little
+    /// (1.2-1.6 times fewer steps at 20 and 10 mm) for the hour the finer sizes would take.
+    std::vector<double> drive_sizes_compression;
     study_options study;
     double base_d = 0.01;
     std::vector<test_kind> scenes{test_kind::bending, test_kind::compression};
@@ -188,7 +193,7 @@ inline std::optional<options> parse_options(int argc, char** argv) {
             o.command += " --quick";
             continue;
         }
-        if (k != "--out" && k != "--sizes" && k != "--drive-sizes" && k != "--d" && k != "--max-time" &&
+        if (k != "--out" && k != "--sizes" && k != "--drive-sizes" && k != "--drive-sizes-compression" && k != "--d" && k != "--max-time" &&
             k != "--scene" && k != "--reuse" && k != "--append")
             throw usage_error(fmt::format("unknown option '{}' (see --help)", k));
         if (!has_value) {
@@ -203,6 +208,9 @@ inline std::optional<options> parse_options(int argc, char** argv) {
             o.sizes = parse_sizes(v);
             sizes_given = true;
             o.command += " --sizes " + v;
+        } else if (k == "--drive-sizes-compression") {
+            o.drive_sizes_compression = parse_sizes(v);
+            o.command += " --drive-sizes-compression " + v;
         } else if (k == "--drive-sizes") {
             o.drive_sizes = parse_sizes(v);
             o.command += " --drive-sizes " + v;
@@ -234,6 +242,9 @@ inline std::optional<options> parse_options(int argc, char** argv) {
         std::sort(o.sizes.begin(), o.sizes.end(), std::greater<>());
     }
     if (o.drive_sizes.empty()) o.drive_sizes = o.sizes;
+    if (o.drive_sizes_compression.empty())
+        for (double d : o.drive_sizes)
+            if (d >= o.base_d) o.drive_sizes_compression.push_back(d);
     return o;
 }
 
@@ -248,6 +259,13 @@ struct sweep {
     setting base, reference;
     std::vector<double> sizes; ///< of the size knob, largest first; the finest is its reference
     std::vector<double> drive_sizes; ///< of the drive knob: the adaptive drive against the constant one at each
+    std::vector<double> drive_sizes_compression; ///< the drive knob's sizes in compression
+
+    /// Whether the drive knob runs at size d in scene k.
+    [[nodiscard]] bool drive_at(test_kind k, double d) const {
+        const auto& list = k == test_kind::compression ? drive_sizes_compression : drive_sizes;
+        return std::find(list.begin(), list.end(), d) != list.end();
+    }
     std::vector<double> dt_values{0.05, 0.1, 0.2, 0.5, 0.7, 0.9};
     std::vector<double> speed_values{0.002, 0.02, 0.2, 2.0};
     std::vector<double> alpha_values{0.0, 0.2, 0.7};
@@ -269,6 +287,7 @@ inline sweep make_sweep(const options& o) {
     w.reference.dt_factor = 0.05;
     w.sizes = o.sizes;
     w.drive_sizes = o.drive_sizes;
+    w.drive_sizes_compression = o.drive_sizes_compression;
     auto& plan = w.plan;
     plan.push_back({"base", "base", w.base});
     plan.push_back({"reference", "reference", w.reference});
@@ -286,7 +305,11 @@ inline sweep make_sweep(const options& o) {
                         w.with([&](setting& s) { s.alpha = a; })});
     plan.push_back({"contacts", "on", w.base});
     plan.push_back({"contacts", "off", w.with([](setting& s) { s.contacts = false; })});
-    for (double d : w.drive_sizes) {
+    std::vector<double> drive_all = w.drive_sizes; // either scene's; run_knobs picks the scene's
+    for (double d : w.drive_sizes_compression)
+        if (std::find(drive_all.begin(), drive_all.end(), d) == drive_all.end()) drive_all.push_back(d);
+    std::sort(drive_all.begin(), drive_all.end(), std::greater<>());
+    for (double d : drive_all) {
         plan.push_back({"drive", "constant, " + mm(d), w.with([&](setting& s) { s.d = d; })});
         plan.push_back({"drive", "adaptive, " + mm(d), w.with([&](setting& s) {
                             s.d = d;
