@@ -15,6 +15,9 @@
 /// and particle-steps per second. Single thread (compiled without OpenMP).
 ///
 ///   step_driver [--dim 2|3] [--d metres] [--warm N] [--batches N] [--steps N] [--threads N] [--guard N]
+///               [--float 0|1]
+///
+/// `--float 1` steps the beam in single precision (the same scene; the paper's time step).
 #include <floe/floe.hpp>
 #include <floe/scene/specimen.hpp>
 
@@ -24,6 +27,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <type_traits>
 #include <vector>
 
 namespace {
@@ -36,6 +40,7 @@ struct options {
     int steps = 50;
     unsigned threads = 1; ///< headers without threads ignore it
     long guard = -1;      ///< steps between guard checks; -1: the library's default
+    bool single = false;  ///< float instead of double
 };
 
 /// The paper's beam at diameter d: floe::scene::paper_specimen, found by argument-dependent
@@ -79,7 +84,8 @@ int run(Dim dim, const options& o) {
                                     .shear_strength = 0.0}};
     floe::simulation<model> sim{dim, contact, bond};
     auto spec = paper_beam<floe::scene::specimen_spec>(floe::scene::test_kind::bending, o.d);
-    spec.speed = 0.02;
+    // float: a faster tool, so that its step stays above the store's resolution check (the cost is the same)
+    spec.speed = std::is_same_v<typename Dim::scalar, float> ? 5.0 : 0.02;
     spec.material = sim.add_material({920.0, 1e9, 0.3});
     spec.tool_material = spec.material;
     const auto sp = floe::scene::build_specimen(sim, spec);
@@ -121,18 +127,19 @@ int main(int argc, char** argv) {
         else if (std::strcmp(key, "--steps") == 0) o.steps = std::atoi(value);
         else if (std::strcmp(key, "--threads") == 0) o.threads = unsigned(std::atoi(value));
         else if (std::strcmp(key, "--guard") == 0) o.guard = std::atol(value);
+        else if (std::strcmp(key, "--float") == 0) o.single = std::atoi(value) != 0;
         else {
             std::fprintf(stderr, "unknown option %s\n", key);
             return 2;
         }
     }
     if (argc % 2 == 0 || o.batches < 1 || o.steps < 1 || o.warm < 0 || !(o.d > 0.0)) {
-        std::fprintf(stderr, "usage: step_driver [--dim 2|3] [--d metres] [--warm N] [--batches N] [--steps N] [--threads N] [--guard N]\n");
+        std::fprintf(stderr, "usage: step_driver [--dim 2|3] [--d metres] [--warm N] [--batches N] [--steps N] [--threads N] [--guard N] [--float 0|1]\n");
         return 2;
     }
     const double thickness = paper_beam<floe::scene::specimen_spec>(floe::scene::test_kind::bending, o.d).thickness;
-    if (o.dim == 2) return run(floe::disk2d<double>{thickness}, o);
-    if (o.dim == 3) return run(floe::sphere3d<double>{}, o);
+    if (o.dim == 2) return o.single ? run(floe::disk2d<float>{float(thickness)}, o) : run(floe::disk2d<double>{thickness}, o);
+    if (o.dim == 3) return o.single ? run(floe::sphere3d<float>{}, o) : run(floe::sphere3d<double>{}, o);
     std::fprintf(stderr, "--dim must be 2 or 3\n");
     return 2;
 }
