@@ -303,10 +303,13 @@ private:
     friend class sim::thread_scheduler<dimension>; // runs the force loops below in shares
     using ledger_type = sim::energy_ledger<dimension, couple_dim>;
 
-    void prepare_neighbors() {
-        bool rebuilt = false;
+    /// Brings the neighbour list up to date (`rebuild`: at once, without the displacement
+    /// check, which the threads made on their shares).
+    void prepare_neighbors(bool rebuild = false) {
+        bool rebuilt = true;
         try {
-            rebuilt = contacts_.update(store_);
+            if (rebuild) contacts_.rebuild(store_);
+            else rebuilt = contacts_.update(store_);
         } catch (const std::exception&) {
             check(); // a non-finite position: name the step and the particle
             throw;
@@ -399,7 +402,12 @@ private:
     /// The record of bond b breaking in the step in progress (steps + 1, ending at the break).
     [[nodiscard]] bond::break_record make_break_record(std::size_t b, bond::break_mode mode, scalar sigma,
                                                        scalar tau) const {
-        return bonds_.record(store_, b, mode, sigma, tau, clock_.steps + 1, clock_.at(clock_.steps + 1));
+        return make_break_record(b, mode, sigma, tau, clock_.steps);
+    }
+    /// The same in the step after step `steps` (the threaded step keeps its count off the clock).
+    [[nodiscard]] bond::break_record make_break_record(std::size_t b, bond::break_mode mode, scalar sigma, scalar tau,
+                                                       std::uint64_t steps) const {
+        return bonds_.record(store_, b, mode, sigma, tau, steps + 1, clock_.at(steps + 1));
     }
     /// Logs the break; the pair feels the contact law from the next step on.
     void commit_break(std::size_t b, const bond::break_record& rec) {

@@ -1,16 +1,21 @@
 // SPDX-License-Identifier: MIT
 // Threads change nothing but the wall time: a scene stepped on 2 and 3 threads ends in the same
 // bits as on one thread (positions, velocities, spins, forces, bond histories, the break log),
-// for the bending beam loaded to fracture (2D and 3D) and a granular box under gravity that
-// flows and rebuilds its neighbour list. Without OpenMP, asking for more than one thread is
-// an error, and the cases that compare thread counts are reported skipped.
+// for the bending beam loaded to fracture (2D and 3D), a granular box under gravity that
+// flows and rebuilds its neighbour list, and a beam with the energy ledger stepped in calls of
+// uneven length while it breaks bonds and rebuilds its list (the threaded step's steps with
+// and without one thread's work between its barriers, mixed). A non-finite position is
+// reported by the threaded step as by the one-thread step. Without OpenMP, asking for more
+// than one thread is an error, and the cases that compare thread counts are reported skipped.
 #include "../support/test_support.hpp"
 
 #include <floe/floe.hpp>
 
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 namespace {
@@ -54,9 +59,10 @@ void check_same(const Sim& a, const Sim& b) {
     }
 }
 
-template <class Dim>
+template <class Dim, class Energy = floe::no_energy_tracking>
 struct beam {
-    using model = floe::model<Dim, floe::contact::hertz, floe::bond::parallel_bond>;
+    using model = floe::model<Dim, floe::contact::hertz, floe::bond::parallel_bond, floe::integrate::velocity_verlet,
+                              Energy>;
     floe::simulation<model> sim;
     explicit beam(Dim dim, double d, unsigned threads)
         : sim{dim, floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
@@ -151,4 +157,49 @@ TEST_CASE("threads: set_threads(0) uses every thread on a large scene and one on
     CHECK(large.sim.threads() == avail);
     large.sim.set_threads(1);
     CHECK(large.sim.threads() == 1);
+}
+
+TEST_CASE("threads: 1, 2 and 3 threads give the same bits in calls of uneven length through breaks and rebuilds") {
+    FLOE_TEST_SKIP_UNLESS(floe_test::has_openmp, "needs OpenMP (without it every run is on one thread)");
+    using dim = floe::disk2d<double>;
+    using run = beam<dim, floe::track_energy>;
+    run one(dim{0.07}, 0.02, 1), two(dim{0.07}, 0.02, 2), three(dim{0.07}, 0.02, 3);
+    const auto builds = one.sim.neighbors().builds();
+    // one step, a few, many: each call starts with one thread's work (the first step), the
+    // rest have it only where the list is rebuilt or breaks are committed
+    const std::size_t calls[] = {1, 7, 1, 250, 3, 1200, 2, 1, 900, 13, 1500, 1, 2100};
+    std::size_t breaks_seen = 0;
+    for (const std::size_t n : calls) {
+        one.sim.step(n);
+        two.sim.step(n);
+        three.sim.step(n);
+        check_same(one.sim, two.sim);
+        check_same(one.sim, three.sim);
+        CHECK(one.sim.step_count() == two.sim.step_count());
+        CHECK(one.sim.time() == three.sim.time());
+        CHECK(one.sim.neighbors().builds() == two.sim.neighbors().builds());
+        breaks_seen = one.sim.breaks().size();
+    }
+    MESSAGE("bonds broken: " << breaks_seen << ", list builds: " << one.sim.neighbors().builds() - builds);
+    CHECK(breaks_seen > 10);
+    CHECK(one.sim.neighbors().builds() > builds + 2);
+    // the ledger's tallies are summed per thread, so they agree to round-off only
+    const auto a = one.sim.energy(), b = two.sim.energy(), c = three.sim.energy();
+    CHECK(a.kinetic == b.kinetic);
+    CHECK(a.bond_strain == c.bond_strain);
+    CHECK(b.breakage == doctest::Approx(a.breakage).epsilon(1e-12));
+    CHECK(c.damping == doctest::Approx(a.damping).epsilon(1e-9));
+    CHECK(c.work_in == doctest::Approx(a.work_in).epsilon(1e-12));
+}
+
+TEST_CASE("threads: a non-finite position is reported at the same step on one and two threads") {
+    FLOE_TEST_SKIP_UNLESS(floe_test::has_openmp, "needs OpenMP (without it every run is on one thread)");
+    using dim = floe::disk2d<double>;
+    beam<dim> one(dim{0.07}, 0.02, 1), two(dim{0.07}, 0.02, 2);
+    one.sim.step(40);
+    two.sim.step(40);
+    for (auto* b : {&one, &two}) b->sim.particles().v(0)[17] = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_AS(one.sim.step(30), floe::simulation_error);
+    CHECK_THROWS_AS(two.sim.step(30), floe::simulation_error);
+    CHECK(one.sim.step_count() == two.sim.step_count());
 }

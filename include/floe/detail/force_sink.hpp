@@ -3,16 +3,17 @@
 /// Where the contact and bond loops put the forces they compute.
 ///
 /// `scatter_sink` adds them to both particles at once (one thread). `slot_sink` keeps them
-/// per contact slot and per bond instead, so several threads can run the loops over disjoint
-/// ranges of pairs and bonds without writing to the same particle; `gather_forces` then sums,
-/// per particle, its contacts in slot order and its bonds in bond order: the order in which
-/// the one-thread loops add them. The sums are therefore the same bits whatever the number of
+/// per contact slot and per bond instead, in one record per item (`item_forces`), so several
+/// threads can run the loops over disjoint ranges of pairs and bonds without writing to the
+/// same particle; `gather_forces` then sums, per particle, its contacts in slot order and its
+/// bonds in bond order: the order in which the one-thread loops add them. The sums are therefore the same bits whatever the number of
 /// threads (IEEE addition is deterministic; `a - b` is `a + (-b)`; a pair that does not touch
 /// adds +0, which leaves every sum as it is but may turn a -0 into +0).
 ///
 /// The per-particle order comes from `incidence`: for each particle, (item << 1 | side) in
 /// increasing item order, side 0 where the particle is the item's first particle, 1 where it
-/// is the second. A counting sort over the items in increasing order builds it.
+/// is the second, over one numbering of the items (the listed pairs, then the bonds), so one
+/// loop per particle reads both. A counting sort over the items in increasing order builds it.
 #pragma once
 
 #include <floe/store/particle_store.hpp>
@@ -134,70 +135,77 @@ struct scatter_sink : dissipation_tally<Energy, typename Dim::scalar, Dim::dim, 
     }
 };
 
-/// Per-item force buffers: the force on the second particle and the two torques, each torque
-/// stored at 2 item + side with the sign that the gather adds.
+/// Per-item forces of the threaded step, one record of `width` = D + 2R numbers per item: the
+/// force on the item's second particle (its opposite acts on the first), the torque on the
+/// first and the torque on the second, each with the sign the gather adds. A record is one
+/// contiguous run (32 bytes in 2D), so the gather reads one or two cache lines per item and
+/// side instead of one per component; the contacts' records come first, in slot order, then
+/// the bonds'.
 template <class S, int D, int R>
 struct item_forces {
-    std::array<std::vector<S>, D> f;
-    std::array<std::vector<S>, R> t;
+    static constexpr std::size_t width = std::size_t(D + 2 * R);
+    /// Alignment of the first record, bytes: a cache line, so no 2D record straddles two.
+    static constexpr std::size_t alignment = 64;
     std::size_t items = 0;
 
-    /// Room for n items; grows with headroom, so a list that grows a little after a
-    /// neighbour rebuild does not allocate again.
+    /// Room for n items; grows with headroom, so a list that grows a little after a neighbour
+    /// rebuild does not allocate again. The items' numbers are not kept.
     void resize(std::size_t n) {
-        for (auto& v : f) grow(v, n);
-        for (auto& v : t) grow(v, 2 * n);
+        constexpr std::size_t pad = alignment / sizeof(S);
+        const std::size_t need = n * width + pad;
+        if (storage_.capacity() < need) storage_.reserve(need + (n / 4 + 16) * width);
+        storage_.resize(need);
+        const auto at = reinterpret_cast<std::uintptr_t>(storage_.data());
+        base_ = storage_.data() + ((alignment - at % alignment) % alignment) / sizeof(S);
         items = n;
     }
+    /// The record of item k (k = items: one past the last). Stale after `resize`.
+    [[nodiscard]] S* record(std::size_t k) noexcept { return base_ + k * width; }
+    [[nodiscard]] const S* record(std::size_t k) const noexcept { return base_ + k * width; }
 
 private:
-    template <class T>
-    static void grow(std::vector<T>& v, std::size_t n) {
-        if (v.capacity() < n) v.reserve(n + n / 4 + 16);
-        v.resize(n);
-    }
+    std::vector<S> storage_;
+    S* base_ = nullptr;
 };
 
-/// Keeps each contact's and bond's forces in `item_forces`, for `gather_forces`.
+/// Keeps each contact's and bond's forces in the records of `item_forces`, for
+/// `gather_forces`: contact slot k in `contacts + k width`, bond b in `bonds + b width`.
 template <class Dim, bool Energy = false, int C = 0>
 struct slot_sink : dissipation_tally<Energy, typename Dim::scalar, Dim::dim, C> {
     using S = typename Dim::scalar;
     static constexpr int D = Dim::dim;
     static constexpr int R = Dim::rot_dim;
-    S* cf[D];
-    S* ct[R];
-    S* bf[D];
-    S* bt[R];
-    slot_sink(item_forces<S, D, R>& contacts, item_forces<S, D, R>& bonds) noexcept {
-        for (int c = 0; c < D; ++c) {
-            cf[c] = contacts.f[c].data();
-            bf[c] = bonds.f[c].data();
-        }
-        for (int c = 0; c < R; ++c) {
-            ct[c] = contacts.t[c].data();
-            bt[c] = bonds.t[c].data();
-        }
-    }
+    static constexpr std::size_t width = item_forces<S, D, R>::width;
+    S* contacts;
+    S* bonds;
+    slot_sink(S* contact_records, S* bond_records) noexcept : contacts(contact_records), bonds(bond_records) {}
     void contact(std::size_t k, std::size_t, std::size_t, const S* fj, const S* ti, const S* tj) noexcept {
-        for (int c = 0; c < D; ++c) cf[c][k] = fj[c];
+        S* r = contacts + k * width;
+        for (int c = 0; c < D; ++c) r[c] = fj[c];
         for (int c = 0; c < R; ++c) {
-            ct[c][2 * k] = -ti[c];
-            ct[c][2 * k + 1] = -tj[c];
+            r[D + c] = -ti[c];
+            r[D + R + c] = -tj[c];
         }
     }
     /// A listed pair that does not touch adds zeros (cheaper in the gather than a test whose
     /// outcome changes from pair to pair; x + 0 = x).
     void no_contact(std::size_t k) noexcept {
         if constexpr (Energy) this->release(k);
-        for (int c = 0; c < D; ++c) cf[c][k] = S(0);
-        for (int c = 0; c < R; ++c) ct[c][2 * k] = ct[c][2 * k + 1] = S(0);
+        S* r = contacts + k * width;
+        for (std::size_t c = 0; c < width; ++c) r[c] = S(0);
     }
     void bond(std::size_t b, std::size_t, std::size_t, const S* fj, const S* tj, const S* ti) noexcept {
-        for (int c = 0; c < D; ++c) bf[c][b] = fj[c];
+        S* r = bonds + b * width;
+        for (int c = 0; c < D; ++c) r[c] = fj[c];
         for (int c = 0; c < R; ++c) {
-            bt[c][2 * b] = ti[c];
-            bt[c][2 * b + 1] = tj[c];
+            r[D + c] = ti[c];
+            r[D + R + c] = tj[c];
         }
+    }
+    /// Bond b adds nothing (it broke in this evaluation).
+    void no_bond(std::size_t b) noexcept {
+        S* r = bonds + b * width;
+        for (std::size_t c = 0; c < width; ++c) r[c] = S(0);
     }
 };
 
@@ -206,24 +214,27 @@ struct incidence {
     std::vector<std::uint32_t> offsets; ///< n + 1
     std::vector<std::uint32_t> entries;
 
-    /// `first(e)`, `second(e)`: the particles of item e, for e in [0, items).
-    template <class First, class Second>
-    void build(std::size_t n, std::size_t items, First&& first, Second&& second) {
+    /// `each(add)` calls `add(e, a, b)` for the items to keep, in increasing e, each with its
+    /// first particle a and second b (below n); it is called twice (a count, then the fill).
+    template <class Each>
+    void build(std::size_t n, Each&& each) {
         grow(offsets, n + 1);
         std::fill(offsets.begin(), offsets.end(), 0u);
-        for (std::size_t e = 0; e < items; ++e) {
-            ++offsets[first(e) + 1];
-            ++offsets[second(e) + 1];
-        }
+        std::size_t total = 0;
+        each([&](std::size_t, std::size_t a, std::size_t b) {
+            ++offsets[a + 1];
+            ++offsets[b + 1];
+            total += 2;
+        });
         for (std::size_t i = 0; i < n; ++i) offsets[i + 1] += offsets[i];
-        grow(entries, 2 * items);
+        grow(entries, total);
         std::vector<std::uint32_t>& fill = scratch_;
         grow(fill, n);
         std::copy(offsets.begin(), offsets.end() - 1, fill.begin());
-        for (std::size_t e = 0; e < items; ++e) {
-            entries[fill[first(e)]++] = static_cast<std::uint32_t>(e << 1);
-            entries[fill[second(e)]++] = static_cast<std::uint32_t>((e << 1) | 1u);
-        }
+        each([&](std::size_t e, std::size_t a, std::size_t b) {
+            entries[fill[a]++] = static_cast<std::uint32_t>(e << 1);
+            entries[fill[b]++] = static_cast<std::uint32_t>((e << 1) | 1u);
+        });
     }
 
 private:
@@ -235,43 +246,39 @@ private:
     std::vector<std::uint32_t> scratch_;
 };
 
-/// f and torque of the particles [lo, hi) from zero: their contacts (zero where not touching), then
-/// their bonds (those intact), each in increasing order, then gravity on free particles.
+/// f and torque of the particles [lo, hi) from zero: their items in increasing order (the
+/// contacts in slot order, zero where not touching, then the bonds in bond order: the order
+/// of the one-thread loops), then gravity on free particles. A side-0 item adds the opposite
+/// of its force: (-1) x is exact and a + (-x) is a - x, so the sum is the one-thread sum.
 template <class Dim>
-void gather_forces(particle_store<Dim>& p, std::size_t lo, std::size_t hi, const incidence* contacts,
-                   const item_forces<typename Dim::scalar, Dim::dim, Dim::rot_dim>* cforces, const incidence* bonds,
-                   const item_forces<typename Dim::scalar, Dim::dim, Dim::rot_dim>* bforces,
-                   const std::uint8_t* bond_alive, const typename Dim::scalar* gravity) noexcept {
+void gather_forces(particle_store<Dim>& p, std::size_t lo, std::size_t hi, const incidence& items,
+                   const item_forces<typename Dim::scalar, Dim::dim, Dim::rot_dim>& forces,
+                   const typename Dim::scalar* gravity) noexcept {
     using S = typename Dim::scalar;
     constexpr int D = Dim::dim;
     constexpr int R = Dim::rot_dim;
+    constexpr std::size_t W = item_forces<S, D, R>::width;
     S* f[D];
     S* t[R];
     for (int c = 0; c < D; ++c) f[c] = p.f(c).data();
     for (int c = 0; c < R; ++c) t[c] = p.torque(c).data();
-    const S* im = p.inv_mass().data();
-    const S* mass = p.mass().data();
+    const S* const im = p.inv_mass().data();
+    const S* const mass = p.mass().data();
+    const std::uint32_t* const off = items.offsets.data();
+    const std::uint32_t* const e = items.entries.data();
+    const S* const rec = forces.record(0);
     const S sign[2] = {S(-1), S(1)};
     for (std::size_t i = lo; i < hi; ++i) {
         S fi[D], ti[R];
         for (int c = 0; c < D; ++c) fi[c] = S(0);
         for (int c = 0; c < R; ++c) ti[c] = S(0);
-        if (contacts && i + 1 < contacts->offsets.size()) {
-            const std::uint32_t* e = contacts->entries.data();
-            for (std::uint32_t q = contacts->offsets[i]; q < contacts->offsets[i + 1]; ++q) {
-                const std::uint32_t k = e[q] >> 1, side = e[q] & 1u;
-                for (int c = 0; c < D; ++c) fi[c] += sign[side] * cforces->f[c][k];
-                for (int c = 0; c < R; ++c) ti[c] += cforces->t[c][2 * std::size_t(k) + side];
-            }
-        }
-        if (bonds && i + 1 < bonds->offsets.size()) {
-            const std::uint32_t* e = bonds->entries.data();
-            for (std::uint32_t q = bonds->offsets[i]; q < bonds->offsets[i + 1]; ++q) {
-                const std::uint32_t b = e[q] >> 1, side = e[q] & 1u;
-                if (!bond_alive[b]) continue;
-                for (int c = 0; c < D; ++c) fi[c] += sign[side] * bforces->f[c][b];
-                for (int c = 0; c < R; ++c) ti[c] += bforces->t[c][2 * std::size_t(b) + side];
-            }
+        for (std::uint32_t q = off[i]; q < off[i + 1]; ++q) {
+            const std::uint32_t side = e[q] & 1u;
+            const S* const r = rec + std::size_t(e[q] >> 1) * W;
+            const S sg = sign[side];
+            for (int c = 0; c < D; ++c) fi[c] += sg * r[c];
+            const S* const tr = r + D + std::size_t(side) * R;
+            for (int c = 0; c < R; ++c) ti[c] += tr[c];
         }
         if (gravity && im[i] > S(0))
             for (int c = 0; c < D; ++c) fi[c] += mass[i] * gravity[c];

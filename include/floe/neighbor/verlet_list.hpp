@@ -46,6 +46,13 @@ public:
     /// True when the list must be rebuilt: never built, particles added, or some particle moved
     /// more than skin/2 since the last build.
     [[nodiscard]] bool needs_rebuild(const std::array<std::span<const S>, D>& x, std::size_t n) const noexcept {
+        return needs_rebuild(x, n, 0, n);
+    }
+    /// The same test for the particles [lo, hi) of n only (one thread's share): true for every
+    /// share when the list is not current, else when a particle of the share moved more than
+    /// skin/2. The list needs a rebuild exactly when some share of [0, n) says so.
+    [[nodiscard]] bool needs_rebuild(const std::array<std::span<const S>, D>& x, std::size_t n, std::size_t lo,
+                                     std::size_t hi) const noexcept {
         if (!valid_ || n != ref_n_) return true;
         const S limit = S(0.25) * skin_ * skin_;
         // blocks without a branch inside (so the compiler can vectorise), an exit after each
@@ -57,8 +64,9 @@ public:
         const S* const r0 = ref_[0].data();
         const S* const r1 = ref_[1].data();
         const S* const r2 = ref_[D - 1].data();
-        for (std::size_t i0 = 0; i0 < n; i0 += block) {
-            const std::size_t i1 = std::min(n, i0 + block);
+        hi = std::min(hi, n);
+        for (std::size_t i0 = lo; i0 < hi; i0 += block) {
+            const std::size_t i1 = std::min(hi, i0 + block);
             S moved = S(0); // a count in S: a mixed-type reduction does not vectorise on SSE2
             for (std::size_t i = i0; i < i1; ++i) {
                 const S d0 = x0[i] - r0[i];

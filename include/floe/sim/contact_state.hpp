@@ -73,16 +73,20 @@ public:
     /// histories then moved with their pairs). Throws where the list does (a non-finite
     /// position).
     bool update(const store_type& p) {
-        if (!skin_set) {
-            double mean = 0.0;
-            for (scalar r : p.radius()) mean += double(r);
-            skin = scalar(0.2 * mean / double(std::max<std::size_t>(p.size(), 1)));
-            list.set_skin(skin);
-            skin_set = true;
-        }
-        std::array<std::span<const scalar>, D> x;
-        for (int k = 0; k < D; ++k) x[k] = p.x(k);
-        if (!list.update(x, p.radius(), p.inv_mass())) return false;
+        if (!skin_set) set_default_skin(p);
+        if (!list.needs_rebuild(positions(p), p.size())) return false;
+        rebuild(p);
+        return true;
+    }
+    /// Whether `update` would rebuild the list, from the particles [lo, hi) of `p` alone (one
+    /// thread's share of the check: the list needs a rebuild when some share says so).
+    [[nodiscard]] bool needs_rebuild(const store_type& p, std::size_t lo, std::size_t hi) const noexcept {
+        return !skin_set || list.needs_rebuild(positions(p), p.size(), lo, hi);
+    }
+    /// Rebuilds the list now (the histories move with their pairs). Throws where the list does.
+    void rebuild(const store_type& p) {
+        if (!skin_set) set_default_skin(p);
+        list.build(positions(p), p.radius(), p.inv_mass());
         const auto prev = list.previous_slot();
         for (std::size_t c = 0; c < std::size_t(H); ++c) {
             history_old_[c].swap(history[c]);
@@ -91,7 +95,6 @@ public:
             for (std::size_t k = 0; k < prev.size(); ++k)
                 if (prev[k] != list_type::npos) history[c][k] = history_old_[c][prev[k]];
         }
-        return true;
     }
     /// After a rebuild: each bond's slot in `bonds`, and the slots switched off (the intact
     /// bonded pairs, unless `between_bonded`).
@@ -215,6 +218,20 @@ public:
     }
 
 private:
+    /// The skin's default: 0.2 of the mean radius of `p`.
+    void set_default_skin(const store_type& p) {
+        double mean = 0.0;
+        for (scalar r : p.radius()) mean += double(r);
+        skin = scalar(0.2 * mean / double(std::max<std::size_t>(p.size(), 1)));
+        list.set_skin(skin);
+        skin_set = true;
+    }
+    [[nodiscard]] static std::array<std::span<const scalar>, D> positions(const store_type& p) noexcept {
+        std::array<std::span<const scalar>, D> x;
+        for (int k = 0; k < D; ++k) x[k] = p.x(k);
+        return x;
+    }
+
     history_type history_old_; // the histories before the last rebuild (scratch)
 };
 
