@@ -379,11 +379,11 @@ struct parallel_bond {
 
 private:
     template <class V>
-    static V dot(const V (&a)[3], const V (&b)[3]) noexcept {
+    FLOE_LANE_INLINE static V dot(const V (&a)[3], const V (&b)[3]) noexcept {
         return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
     }
     template <class V>
-    static void cross(const V (&a)[3], const V (&b)[3], V (&out)[3]) noexcept {
+    FLOE_LANE_INLINE static void cross(const V (&a)[3], const V (&b)[3], V (&out)[3]) noexcept {
         out[0] = a[1] * b[2] - a[2] * b[1];
         out[1] = a[2] * b[0] - a[0] * b[2];
         out[2] = a[0] * b[1] - a[1] * b[0];

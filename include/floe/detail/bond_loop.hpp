@@ -38,6 +38,14 @@
 #include <cstdint>
 #include <type_traits>
 
+/// Marks a lambda of the loops for inlining (GCC leaves a lambda called from two places out of
+/// line otherwise).
+#if defined(__GNUC__) || defined(__clang__)
+#define FLOE_LAMBDA_INLINE __attribute__((always_inline))
+#else
+#define FLOE_LAMBDA_INLINE
+#endif
+
 namespace floe::detail {
 
 namespace bond_loop_detail {
@@ -171,8 +179,10 @@ void bond_forces_lanes(particle_store<Dim>& p, bond_store_of<Dim, Law>& bs, cons
     previous_history<S, H, Sink::tracks_energy> before; // the energy ledger's break_at_midpoint
 
     // the law's break test on the risky lanes, then the forces on the particles
+    // always inlined: out of line, its packs go through memory (the 3D beam at d = 5 mm took 10 %
+    // longer a step with it called)
     const auto finish = [&](const auto& lanes, std::size_t e, const P (&n)[D], const P* c, const P* h,
-                            const bond::kinematics<P, D, R>& kin) {
+                            const bond::kinematics<P, D, R>& kin) FLOE_LAMBDA_INLINE {
         const std::size_t b = lanes.b;
         unsigned apply = lanes.on;
         const unsigned risky = (may_break(law, n, c, h) & M::from_bits(lanes.on)).to_bits();
