@@ -151,8 +151,9 @@ contact_result contact_pass(const hertz_sim<Dim>& sim, const floe::neighbor::ver
     const std::vector<floe::pair_moduli<S>> moduli{floe::combine(p.materials()[0], p.materials()[0])};
     floe::detail::scatter_sink<Dim> sink(p);
     contact_result out;
-    out.touching = floe::detail::contact_forces_lanes<N>(p, sim.contact(), nl, history, std::span(moduli), 1, dt, {},
-                                                         0, p.size(), sink);
+    using sink_type = floe::detail::scatter_sink<Dim>;
+    out.touching = floe::detail::contact_forces_rows<Dim, floe::contact::hertz, sink_type, N>(
+        p, sim.contact(), nl, history, std::span(moduli), 1, dt, {}, 0, p.size(), sink);
     for (const S v : loads(p)) out.loads.push_back(double(v));
     for (const auto& h : history)
         for (const S v : h) out.history.push_back(double(v));

@@ -3,7 +3,7 @@
 // adaptive with its tuning knobs, each refused with a one-line message naming it when it is not
 // a number, below its bound, or asked of platens; the drive's check of the step uses the top
 // speed; the report's JSON says which drive ran.
-#include "../../examples/common/specimen_cli.hpp"
+#include "specimen_params.hpp"
 
 #include <doctest/doctest.h>
 
@@ -15,14 +15,7 @@ namespace {
 using floe::measure::drive_mode;
 using floe::scene::test_kind;
 
-run::params params_of(test_kind kind, std::vector<std::string> args) {
-    args.insert(args.begin(), "example");
-    std::vector<char*> argv;
-    for (auto& s : args) argv.push_back(s.data());
-    cli::options o(kind);
-    o.parse(int(argv.size()), argv.data());
-    return cli::to_params(o);
-}
+using floe_example_test::params_of;
 
 /// The message of the usage error the options give, or "" when they are accepted.
 std::string refusal(test_kind kind, std::vector<std::string> args) {

@@ -5,7 +5,7 @@
 // both tests, which lie along different axes of the spec (bending: x and y; compression: y and
 // x); --dt picks the paper's rule (floe::scene::paper_time_step), a fraction of the stable step
 // or a given step, and the report names the rule that set it.
-#include "../../examples/common/specimen_cli.hpp"
+#include "specimen_params.hpp"
 
 #include <doctest/doctest.h>
 
@@ -16,14 +16,7 @@ namespace {
 
 using floe::scene::test_kind;
 
-run::params params_of(test_kind kind, std::vector<std::string> args) {
-    args.insert(args.begin(), "example");
-    std::vector<char*> argv;
-    for (auto& s : args) argv.push_back(s.data());
-    cli::options o(kind);
-    o.parse(int(argv.size()), argv.data());
-    return cli::to_params(o);
-}
+using floe_example_test::params_of;
 
 } // namespace
 

@@ -85,9 +85,10 @@ using contact_history =
 ///
 /// This form covers the rows [row_lo, row_hi) of the list (the pairs whose first particle lies
 /// there) and hands each touching pair's force and torques to `sink` (force_sink.hpp): added to
-/// the particles at once, or kept per slot for a per-particle sum afterwards (threads).
-template <int N, class Dim, class Law, class Sink>
-std::size_t contact_forces_lanes(particle_store<Dim>& p, const Law& law,
+/// the particles at once, or kept per slot for a per-particle sum afterwards (threads). N is
+/// the lane count, the target's own by default (the tests run the others).
+template <class Dim, class Law, class Sink, int N = simd_lanes<typename Dim::scalar>>
+std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
                                 const neighbor::verlet_list<typename Dim::scalar, Dim::dim>& nl,
                                 contact_history<Dim, Law>& history,
                                 std::span<const pair_moduli<typename Dim::scalar>> moduli, std::size_t n_materials,
@@ -363,19 +364,6 @@ std::size_t contact_forces_lanes(particle_store<Dim>& p, const Law& law,
             sink.friction += double(slid_off.lane(l));
         }
     return touching;
-}
-
-/// `contact_forces_lanes` at the width of the compile target, `floe::simd_lanes<S>` pairs at a
-/// time.
-template <class Dim, class Law, class Sink>
-std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
-                                const neighbor::verlet_list<typename Dim::scalar, Dim::dim>& nl,
-                                contact_history<Dim, Law>& history,
-                                std::span<const pair_moduli<typename Dim::scalar>> moduli, std::size_t n_materials,
-                                typename Dim::scalar dt, std::span<const std::uint8_t> skip, std::size_t row_lo,
-                                std::size_t row_hi, Sink& sink) noexcept {
-    return contact_forces_lanes<simd_lanes<typename Dim::scalar>>(p, law, nl, history, moduli, n_materials, dt, skip,
-                                                                  row_lo, row_hi, sink);
 }
 
 /// Every row of the list, forces and torques added to the particles at once.
