@@ -365,18 +365,16 @@ def targets_section(keyed, limit, peers, fracture, fracture_asked, limit_cxx):
         rows.append([f"2D bonded beam, Hertz, d = {d / 1000:g} mm, double, 1 thread: bond-steps/s over the "
                      f"yardstick's ({fmt_rate(one)} / {fmt_rate(lim)})", f">= {TARGET_OVER_LIMIT:g}", fmt_ratio(r),
                      fmt_ratio(ratio(r, TARGET_OVER_LIMIT))])
-    for d, _ in sizes:
-        dbl = get(keyed.get(("bending_step", "disk_d", "hertz", d, 1)), "bond_steps_per_s")
-        flt = get(keyed.get(("bending_step", "disk_f", "hertz", d, 1)), "bond_steps_per_s")
-        r = ratio(flt, dbl)
-        rows.append([f"same, d = {d / 1000:g} mm: float over double, bond-steps/s", f">= {TARGET_FLOAT_OVER_DOUBLE:g}",
-                     fmt_ratio(r), fmt_ratio(ratio(r, TARGET_FLOAT_OVER_DOUBLE))])
-    for d, _ in sizes:
-        one = get(keyed.get(("bending_step", "disk_d", "hertz", d, 1)), "bond_steps_per_s")
-        two = get(keyed.get(("bending_step", "disk_d", "hertz", d, 2)), "bond_steps_per_s")
-        r = ratio(two, one)
-        rows.append([f"same, d = {d / 1000:g} mm, double: 2 threads over 1", f">= {TARGET_THREAD_SCALING:g}",
-                     fmt_ratio(r), fmt_ratio(ratio(r, TARGET_THREAD_SCALING))])
+    def beam_rate(scalar, d, threads):
+        return get(keyed.get(("bending_step", scalar, "hertz", d, threads)), "bond_steps_per_s")
+
+    for what, num, den, target in (
+            ("mm: float over double, bond-steps/s", ("disk_f", 1), ("disk_d", 1), TARGET_FLOAT_OVER_DOUBLE),
+            ("mm, double: 2 threads over 1", ("disk_d", 2), ("disk_d", 1), TARGET_THREAD_SCALING)):
+        for d, _ in sizes:
+            r = ratio(beam_rate(num[0], d, num[1]), beam_rate(den[0], d, den[1]))
+            rows.append([f"same, d = {d / 1000:g} {what}", f">= {target:g}", fmt_ratio(r),
+                         fmt_ratio(ratio(r, target))])
     for d in sorted({k[3] for k in keyed if k[:3] == ("bending_step", "sphere_d", "hertz")}, reverse=True):
         v = get(keyed.get(("bending_step", "sphere_d", "hertz", d, 1)), "bond_steps_per_s")
         rows.append([f"3D bonded beam, Hertz, d = {d / 1000:g} mm, double, 1 thread: bond-steps/s",
