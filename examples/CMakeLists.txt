@@ -214,13 +214,14 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
             "-DARGS=--length,8,--max-time,0.3,--json,--quiet" -DEXPECT=0 "-DOUT_MATCH=\"peak_Fx\": " "-DOUT_NOT=\"peak_Fx\": 0,"
             -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
   set_tests_properties(example.ice_structure.short_run PROPERTIES LABELS examples)
-  # a 3D sheet against a cone (its whole load in N)
+  # a 3D sheet against a cone (its whole load in N); about 6 s in Release and minutes under the
+  # sanitizers, so labelled validation, which the asan preset leaves out
   add_test(NAME example.ice_structure.cone_run
     COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_ice_structure>"
             "-DARGS=--dim,3,--structure,cone,--length,1.5,--width,1.5,--cone-diameter,0.75,--max-time,0.2,--threads,1,--json,--quiet"
             -DEXPECT=0 "-DOUT_MATCH=\"load_unit\": \"N\"" "-DOUT_NOT=\"peak_Fx\": 0,|\"peak_Fx\": null"
             -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
-  set_tests_properties(example.ice_structure.cone_run PROPERTIES LABELS examples TIMEOUT 900)
+  set_tests_properties(example.ice_structure.cone_run PROPERTIES LABELS "examples;validation" TIMEOUT 900)
   # float: the slope's step at 0.5 m/s is under 100 coordinate spacings of float 8 m out
   add_test(NAME example.ice_structure.float_refused
     COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_ice_structure>"

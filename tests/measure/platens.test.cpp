@@ -94,7 +94,9 @@ double wall_indentation(double f, double r) {
 
 } // namespace
 
-TEST_SUITE("measure") {
+// Each case runs the compression test to fracture (a few seconds in Release, minutes under the
+// sanitizers): the validation suite, which the asan preset leaves out.
+TEST_SUITE("validation") {
     TEST_CASE("platens: the bottom platen's reaction balances the top platen's load while the block is loaded") {
         const auto r = run(floe::scene::plate_kind::platens);
         const double p_max = r.out.result.p_max;
