@@ -14,8 +14,9 @@
 #    rounds of the yardstick at the d = 5 and 2.5 mm beam sizes before, between and after them
 #    (build/performance/limit.txt; the report takes the best round of each size);
 # 4. compiles bench/step_driver.cpp against the headers of REV (default 98091e6, before
-#    the rewrite ef3660f) and against this tree, runs them alternately and records the
-#    rates in build/performance/rewrite.txt;
+#    the rewrite ef3660f) and against this tree, both with the build's SIMD flags (from its
+#    compile_commands.json), runs them alternately and records the rates in
+#    build/performance/rewrite.txt;
 # 5. runs the full default bending test at d = 20, 10, 5, 2.5 mm
 #    (build/performance/full_runs/*.json);
 # 6. with --fracture, times the d = 2.5 mm bending test to fracture on two threads,
@@ -37,7 +38,7 @@ peers=0
 fracture=0
 build_dir=""
 baseline=98091e6
-usage() { sed -n '3,29p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '3,30p' "$0" | sed 's/^# \{0,1\}//'; }
 while [[ $# -gt 0 ]]; do
     case "$1" in
         --quick) quick=1 ;;
@@ -128,7 +129,23 @@ base_dir=$out/baseline
 mkdir -p "$base_dir"
 git archive "$baseline" include | tar -x -C "$base_dir"
 eigen_flags=$(pkg-config --cflags eigen3 2>/dev/null || echo -I/usr/include/eigen3)
-driver_flags="-O3 -DNDEBUG -std=c++20"
+# the SIMD level's flags of the build (FLOE_SIMD; -ffp-contract=off and the like), taken from a
+# floe_bench source's compile command, so that both drivers are built at the level floe_bench is
+simd_flags=$(python3 - "$build_dir/compile_commands.json" <<'PY'
+import json, shlex, sys
+try:
+    commands = json.load(open(sys.argv[1]))
+except OSError:
+    sys.exit(0)
+for entry in commands:
+    if "/bench/" in entry["file"]:
+        words = shlex.split(entry.get("command", "")) or entry.get("arguments", [])
+        print(" ".join(w for w in words if w.startswith("-m") or w in
+                       ("-ffp-contract=off", "-fno-tree-slp-vectorize")))
+        break
+PY
+)
+driver_flags="-O3 -DNDEBUG -std=c++20 $simd_flags"
 # word splitting of the flags is intended
 # shellcheck disable=SC2086
 {
