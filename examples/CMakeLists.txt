@@ -164,6 +164,12 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
               "${CMAKE_CURRENT_BINARY_DIR}/restart_${example}" ${signal} --d 0.01 --speed ${speed})
     set_tests_properties(example.${example}.restart_after_sig${signal} PROPERTIES LABELS examples TIMEOUT 300)
   endforeach()
+  # the adaptive drive moving the top platen (a field::walls wall whose velocity it changes),
+  # stopped in its first ramp: the walls' and the drive's state come back with every bit
+  add_test(NAME example.uniaxial_compression.restart_platen_adaptive
+    COMMAND "${PROJECT_SOURCE_DIR}/tests/examples/restart.sh" "$<TARGET_FILE:floe_example_uniaxial_compression>"
+            "${CMAKE_CURRENT_BINARY_DIR}/restart_platen_adaptive" INT --d 0.025 --plates platen --drive adaptive)
+  set_tests_properties(example.uniaxial_compression.restart_platen_adaptive PROPERTIES LABELS examples TIMEOUT 300)
   foreach(case "restitution|0|--e,0.5" "bad_restitution|2|--e,1.5" "unknown_option|2|--x,1")
     string(REPLACE "|" ";" parts "${case}")
     list(GET parts 0 what)

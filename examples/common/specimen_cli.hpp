@@ -358,9 +358,6 @@ inline run::params to_params(const options& o) {
         if (plates != "particles" && plates != "platen") throw usage_error("--plates must be 'particles' or 'platen'");
         p.plates = plates == "platen" ? floe::scene::plate_kind::platens : floe::scene::plate_kind::particles;
         p.platen_mu = o.num("platen-mu", false, true);
-        if (p.platens() && dr.mode == floe::measure::drive_mode::adaptive)
-            throw usage_error("--drive adaptive moves particle plates only: platens move at a constant --speed "
-                              "(use --plates particles or --drive constant)");
     }
     p.test = p.test_options();
     return p;

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The specimen examples' --drive options (examples/common/specimen_cli.hpp): constant by default,
-// adaptive with its tuning knobs, each refused with a one-line message naming it when it is not
-// a number, below its bound, or asked of platens; the drive's check of the step uses the top
-// speed; the report's JSON says which drive ran.
+// adaptive with its tuning knobs (with particle plates or platens), each refused with a one-line
+// message naming it when it is not a number or below its bound; the drive's check of the step
+// uses the top speed; the report's JSON says which drive ran.
 #include "specimen_params.hpp"
 
 #include <doctest/doctest.h>
@@ -60,8 +60,7 @@ TEST_SUITE("examples") {
         CHECK(refusal(k, {"--drive-ramp", "0"}).find("--drive-ramp must be positive") != std::string::npos);
         CHECK(refusal(k, {"--drive-slow-at", "1.2"}).find("--drive-slow-at must lie in (0, 1]") != std::string::npos);
         CHECK(refusal(k, {"--drive-margin", "0.8"}).find("--drive-margin must be at least 1") != std::string::npos);
-        CHECK(refusal(test_kind::compression, {"--plates", "platen", "--drive", "adaptive"}).find("platens") !=
-              std::string::npos);
+        CHECK(refusal(test_kind::compression, {"--plates", "platen", "--drive", "adaptive"}).empty());
         CHECK(refusal(test_kind::compression, {"--plates", "platen"}).empty());
         CHECK(refusal(k, {"--drive", "adaptive", "--drive-max-factor", "1"}).empty());
     }

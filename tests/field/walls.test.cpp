@@ -2,8 +2,8 @@
 // field::walls: a wall is the contact law with R2 -> infinity (restitution, Hertz contact time,
 // the same rebound as a fixed particle of huge radius), a particle slides down a slope at
 // g (sin a - mu cos a), the load and moment on a wall under resting particles, the ledger with
-// a moving wall, and the same bits for any thread count and across a checkpoint with water and
-// walls together.
+// a moving wall, a velocity change mid-run (the position continuous, across a checkpoint), and
+// the same bits for any thread count and across a checkpoint with water and walls together.
 #include "../support/test_support.hpp"
 
 #include <floe/field/walls.hpp>
@@ -308,6 +308,90 @@ TEST_CASE("walls: bad walls are refused") {
     bad.normal = {0.0, 1.0, 0.0};
     bad.point[0] = std::nan("");
     CHECK_THROWS_WITH_AS(w.add(bad), doctest::Contains("wall point"), floe::invalid_argument);
+}
+
+TEST_CASE("walls: a velocity change keeps the wall where it was and moves it at the new velocity from then on") {
+    // 1e-15: the re-based point and the new velocity times t round to a few ulps of the travel
+    constexpr double roundoff = 1e-15;
+    walls w;
+    auto moving = floor_wall(2, {0.0, -0.002, 0.0});
+    moving.normal = {0.0, -1.0, 0.0};
+    moving.point = {0.0, 0.3, 0.0};
+    w.add(moving);
+    const double t1 = 0.37;
+    const auto before = w.point_at(0, t1);
+    w.set_velocity(0, {0.01, -0.04, 0.0}, t1);
+    const auto after = w.point_at(0, t1);
+    for (std::size_t k = 0; k < 3; ++k) CHECK(after[k] == doctest::Approx(before[k]).epsilon(roundoff));
+    CHECK(w.wall(0).velocity[1] == -0.04);
+    const auto later = w.point_at(0, t1 + 0.5);
+    CHECK(later[0] - after[0] == doctest::Approx(0.005).epsilon(1e-12));
+    CHECK(later[1] - after[1] == doctest::Approx(-0.02).epsilon(1e-12));
+    // back to the first velocity: where the two legs put it
+    w.set_velocity(0, {0.0, -0.002, 0.0}, t1 + 0.5);
+    const auto end = w.point_at(0, t1 + 1.5);
+    CHECK(end[1] == doctest::Approx(0.3 - 0.002 * t1 - 0.02 - 0.002).epsilon(roundoff));
+    // the same velocity again changes no bit
+    const auto kept = w.wall(0);
+    w.set_velocity(0, {0.0, -0.002, 0.0}, 2.7);
+    CHECK(w.wall(0).point == kept.point);
+    CHECK(w.wall(0).velocity == kept.velocity);
+    CHECK_THROWS_WITH_AS(w.set_velocity(1, {}, 0.0), doctest::Contains("past the 1 walls"), floe::invalid_argument);
+    CHECK_THROWS_WITH_AS(w.set_velocity(0, {std::nan(""), 0.0, 0.0}, 0.0), doctest::Contains("wall velocity"),
+                         floe::invalid_argument);
+}
+
+TEST_CASE("walls: a platen whose velocity changes mid-run resumes from a checkpoint with every bit") {
+    // a wall pressing down on resting disks, slowed to a fifth of its speed after 2000 steps;
+    // the run stopped at 3000 steps and resumed must match the run that never stopped
+    using Dim = floe::disk2d<double>;
+    using Sim = floe::simulation<wall_model<Dim, floe::track_energy>>;
+    const auto make = [] {
+        auto sim = std::make_unique<Sim>(floe_test::make_dimension<Dim>());
+        sim->add_material(floe_test::ice<double>());
+        for (int k = 0; k < 20; ++k) {
+            floe::particle_spec<Dim> p;
+            p.radius = 0.01;
+            p.position = {0.02 * k, 0.01};
+            sim->add_particle(p);
+        }
+        auto& ws = sim->field<walls>();
+        ws.set_law(hertz{{.restitution = 0.5, .friction = 0.1}});
+        ws.add(floor_wall(2));
+        auto top = floor_wall(2, {0.0, -0.05, 0.0});
+        top.normal = {0.0, -1.0, 0.0};
+        top.point = {0.0, 0.02001, 0.0}; // 10 um above the disks' tops
+        ws.add(top);
+        sim->set_time_step(5e-7);
+        return sim;
+    };
+    const auto run = [](Sim& sim, int from, int to) {
+        for (int s = from; s < to; ++s) {
+            if (s == 2000) sim.field<walls>().set_velocity(1, {0.0, -0.01, 0.0}, sim.time());
+            sim.step(1);
+        }
+    };
+    auto whole = make();
+    run(*whole, 0, 5000);
+    auto first = make();
+    run(*first, 0, 3000);
+    const auto path = std::filesystem::temp_directory_path() /
+                      ("floe_walls_velocity_" + std::to_string(std::random_device{}()) + ".ckpt");
+    floe::io::save_checkpoint(path, *first);
+    auto back = make(); // its top wall at the first velocity: the checkpoint holds the changed one
+    floe::io::load_checkpoint(path, *back);
+    std::filesystem::remove(path);
+    CHECK(back->field<walls>().wall(1).velocity[1] == -0.01);
+    run(*back, 3000, 5000);
+    REQUIRE(whole->field<walls>().load(1).contacts > 0); // it pressed the disks
+    CHECK(back->field<walls>().wall(1).point == whole->field<walls>().wall(1).point);
+    CHECK(back->field<walls>().load(1).force[1] == whole->field<walls>().load(1).force[1]);
+    CHECK(back->particles().x(1)[7] == whole->particles().x(1)[7]);
+    CHECK(back->energy().residual() == whole->energy().residual());
+    // the ledger counts the work of the changed velocity: it closes
+    const auto e = whole->energy();
+    CHECK(e.work_in > 0.0);
+    CHECK(std::abs(e.residual()) < 2e-3 * e.work_in);
 }
 
 TEST_CASE("walls and water: the same bits for any thread count and across a checkpoint") {

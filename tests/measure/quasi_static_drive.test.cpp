@@ -2,10 +2,12 @@
 // The adaptive drive (measure/quasi_static_drive.hpp): its speed law (the top speed far from
 // failure, raised-cosine ramps of bounded acceleration, back at the base speed before the most
 // loaded bond reaches `slow_at`, and at once after a break), its checks, and in a specimen test
-// the travel it sums against the pin's own, the base speed at the first break, a run resumed
-// from a checkpoint, and (validation) E_s and sigma_f within 1 % of the constant drive.
+// the travel it sums against the pin's (and the top platen's) own, the base speed at the first
+// break, a run resumed from a checkpoint, and (validation) E_s and the strength within 1 % of the
+// constant drive, in bending and between platens.
 #include "../support/test_support.hpp"
 
+#include <floe/field/walls.hpp>
 #include <floe/floe.hpp>
 #include <floe/io/checkpoint.hpp>
 #include <floe/measure/quasi_static_drive.hpp>
@@ -52,6 +54,29 @@ struct beam {
         const auto& p = sim.particles();
         return double(p.position(p.index_of(sp.loaded.front()))[1]);
     }
+};
+
+/// The paper's compression block at diameter d between steel platens, the top one at `speed`.
+struct block {
+    using walls = floe::field::walls<floe::contact::hertz>;
+    using model = floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::parallel_bond,
+                              floe::integrate::velocity_verlet, walls>;
+    floe::simulation<model> sim{floe::disk2d<double>{0.07},
+                                floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
+                                floe::bond::parallel_bond{{.youngs_modulus = 1e9, .tensile_strength = 1e6}}};
+    floe::scene::specimen sp;
+    block(double d, double speed) {
+        auto spec = floe_test::specimen_of(test_kind::compression, d);
+        spec.speed = speed;
+        spec.plates = floe::scene::plate_kind::platens;
+        sim.field<walls>().set_law(floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}});
+        spec.material = sim.add_material(floe_test::ice<double>());
+        spec.tool_material = sim.add_material({.density = 7850, .youngs_modulus = 200e9, .poisson = 0.3});
+        sp = floe::scene::build_specimen(sim, spec);
+        floe::scene::bond_specimen(sim, sp);
+        sim.set_time_step(0.5 * sim.critical_time_step());
+    }
+    [[nodiscard]] double platen_y() const { return sim.field<walls>().point_at(sp.top_platen, sim.time())[1]; }
 };
 
 drive_options adaptive() {
@@ -249,20 +274,39 @@ TEST_SUITE("measure") {
         CHECK(a.drive.travelled == b.drive.travelled);
     }
 
-    TEST_CASE("adaptive drive: platens are refused") {
-        floe::scene::specimen s;
-        s.spec.kind = test_kind::compression;
-        s.spec.plates = floe::scene::plate_kind::platens;
-        s.spec.speed = v0;
-        beam b(0.02);
+    TEST_CASE("adaptive drive: the top platen moves with the drive, its travel the summed one") {
+        block b(0.02, v0);
+        const double y0 = b.platen_y();
         floe::measure::test_options opt;
         opt.drive = adaptive();
-        CHECK_THROWS_WITH_AS(floe::measure::run_specimen_test(b.sim, s, opt, [](double, double) {}),
-                             doctest::Contains("particle tools only"), floe::invalid_argument);
+        opt.max_time = 0.02; // past the ramp up
+        const auto out = floe::measure::run_specimen_test(b.sim, b.sp, opt, [](double, double) {});
+        CHECK(out.drive.top_reached == doctest::Approx(opt.drive.max_factor * v0));
+        CHECK(out.curve.back().deflection > 10.0 * v0 * opt.max_time); // it went fast
+        CHECK(out.curve.back().deflection == doctest::Approx(y0 - b.platen_y()).epsilon(1e-9));
+        CHECK(out.curve.back().load > 0.0);
     }
 }
 
 TEST_SUITE("validation") {
+    TEST_CASE("validation: the adaptive drive with platens gives E_s and sigma_c of the constant drive within 1 % at d = 20 mm") {
+        // 1 %: the bending test's tolerance; measured +0.05 % (E_s) and +0.00 % (sigma_c), in 55 % of the steps
+        constexpr double tolerance = 0.01;
+        block c(0.02, v0), a(0.02, v0);
+        floe::measure::test_options opt;
+        const auto base = floe::measure::run_specimen_test(c.sim, c.sp, opt, [](double, double) {});
+        opt.drive = adaptive();
+        const auto fast = floe::measure::run_specimen_test(a.sim, a.sp, opt, [](double, double) {});
+        REQUIRE(base.failed);
+        REQUIRE(fast.failed);
+        MESSAGE("E_s " << fast.result.modulus / base.result.modulus - 1 << ", sigma_c "
+                       << fast.result.strength / base.result.strength - 1 << ", steps " << c.sim.step_count() << " / "
+                       << a.sim.step_count());
+        CHECK(floe_test::rel_err(fast.result.modulus, base.result.modulus) < tolerance);
+        CHECK(floe_test::rel_err(fast.result.strength, base.result.strength) < tolerance);
+        CHECK(a.sim.step_count() < c.sim.step_count());
+    }
+
     TEST_CASE("validation: the adaptive drive gives E_s and sigma_f of the constant drive within 1 % at d = 10 mm") {
         // 1 %: the task's tolerance; measured +0.29 % (E_s) and +0.09 % (sigma_f)
         constexpr double tolerance = 0.01;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 /// @file
-/// `field::walls<Law>`: rigid walls, fixed or moving at a constant velocity: planes (2D: lines)
+/// `field::walls<Law>`: rigid walls, fixed or moving at a velocity that changes only when the
+/// caller sets it (`set_velocity`, between steps): planes (2D: lines)
 /// and, in 3D, vertical cylinders and cones (upward- or downward-breaking), that touch the
 /// particles through the contact law `Law` with the wall as a body of infinite radius and
 /// infinite mass, of its own material. The wall's law is an instance of its
@@ -164,6 +165,23 @@ public:
         std::array<double, 3> x{};
         for (std::size_t k = 0; k < 3; ++k) x[k] = walls_[w].point[k] + walls_[w].velocity[k] * t;
         return x;
+    }
+    /// Sets wall w's velocity to `v` (m/s) from time t (s) on, its position continuous: the
+    /// point is re-based, point += (velocity - v) t, so that point_at(w, t) stays where it was
+    /// and point + v t holds from t on (a servo's tool, measure/quasi_static_drive.hpp). The same
+    /// velocity again leaves every bit as it was. Throws `floe::invalid_argument` for a
+    /// non-finite component or a wall index past the end.
+    void set_velocity(std::size_t w, const std::array<double, 3>& v, double t) {
+        if (w >= walls_.size())
+            throw invalid_argument("wall index " + std::to_string(w) + " past the " + std::to_string(walls_.size()) +
+                                   " walls");
+        for (const double c : v) detail::require_finite("wall velocity", c);
+        detail::require_finite("wall velocity change time", t);
+        auto& wall = walls_[w];
+        for (std::size_t k = 0; k < 3; ++k) {
+            wall.point[k] += (wall.velocity[k] - v[k]) * t;
+            wall.velocity[k] = v[k];
+        }
     }
     /// The load on wall w at the last force evaluation.
     [[nodiscard]] const wall_load& load(std::size_t w) const noexcept { return loads_[w]; }

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 /// @file
 /// `quasi_static_drive`: a servo on the speed of a specimen test's tool (the bending pin, the
-/// compression test's top plate), as servo-controlled DEM lab tests run (PFC's and Yade's
+/// compression test's top plate or top platen), as servo-controlled DEM lab tests run (PFC's and Yade's
 /// servos on the unbalanced force or on the proximity to failure): fast while no bond is near
 /// its strength, at the base speed v0 (the paper's) before and through fracture.
 ///
@@ -42,6 +42,7 @@
 #pragma once
 
 #include <floe/core/error.hpp>
+#include <floe/field/walls.hpp>
 #include <floe/scene/specimen.hpp>
 
 #include <algorithm>
@@ -241,14 +242,19 @@ template <class Sim>
     }
 }
 
-/// Sets the speed of the driven tool of `s` (the pin or the top plate's particles, moving down
-/// at `speed`). Throws `floe::invalid_argument` for platens: a wall of field::walls moves at
-/// the constant velocity it was added with.
+/// Sets the speed of the driven tool of `s` to `speed`, moving down, at the simulation's time:
+/// the pin's or the top plate's particles, or with platens the top platen (its position stays
+/// continuous: `field::walls::set_velocity`). The same speed again changes no bit.
 template <class Sim>
 void set_tool_speed(Sim& sim, const scene::specimen& s, double speed) {
-    if (s.spec.plates == scene::plate_kind::platens && s.spec.kind == scene::test_kind::compression)
-        throw invalid_argument("the adaptive drive moves particle tools only: platens (field::walls) move at the "
-                               "constant velocity they were added with");
+    if (s.spec.plates == scene::plate_kind::platens && s.spec.kind == scene::test_kind::compression) {
+        if constexpr (scene::has_platen_field<Sim>)
+            sim.template field<field::walls<typename Sim::contact_law>>().set_velocity(s.top_platen, {0.0, -speed, 0.0},
+                                                                                       sim.time());
+        else
+            throw invalid_argument("a specimen with platens needs a model that lists floe::field::walls");
+        return;
+    }
     auto& p = sim.particles();
     for (const auto id : s.loaded) {
         const std::size_t i = p.index_of(id);

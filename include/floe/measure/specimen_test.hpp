@@ -164,9 +164,6 @@ test_outcome run_specimen_test(Sim& sim, const scene::specimen& spec, const test
     floe::detail::require_non_negative("strength bound", opt.strength_bound);
     opt.drive.validate();
     const bool adaptive = opt.drive.mode == drive_mode::adaptive;
-    if (adaptive && spec.spec.plates == scene::plate_kind::platens && spec.spec.kind == scene::test_kind::compression)
-        throw invalid_argument("the adaptive drive moves particle tools only: platens (field::walls) move at the "
-                               "constant velocity they were added with");
     if (!(spec.spec.speed > 0.0) && !std::isfinite(opt.max_time))
         throw invalid_argument("the tool does not move (speed 0): a test without a time limit would never end");
     test_outcome out;

@@ -38,7 +38,8 @@
 /// Compression with `plate_kind::platens`: the plates are instead two rigid planes of
 /// `field::walls` (a lab press's platens), of the material `tool_material` names, the bottom one
 /// fixed at the lowest particle's underside (y_min - d/2, facing up), the top one at the
-/// highest particle's top (y_max + d/2, facing down) moving down at `speed`. Each touches the end
+/// highest particle's top (y_max + d/2, facing down) moving down at `speed` (an adaptive drive
+/// changes that speed as the test goes: measure/quasi_static_drive.hpp). Each touches the end
 /// particles through the walls' own contact law (R* = r, E* of ice on the platen's material;
 /// its friction is the walls' law's). In 2D and in FCC every end particle touches its platen
 /// with zero overlap at the start; in HCP the B layers stand d sqrt(3)/6 higher, so the top
