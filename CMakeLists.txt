@@ -36,6 +36,7 @@ option(FLOE_BUILD_DOCS "Add the docs target (Doxygen API reference), when Doxyge
 option(FLOE_OPENMP "Link floe::floe against OpenMP, so simulations can run on several threads" OFF)
 option(FLOE_DEV_OPENMP "Use OpenMP (when found) in floe's own tests, examples and benchmarks" ON)
 option(FLOE_WARNINGS_AS_ERRORS "Treat warnings as errors in floe's own tests, examples and benchmarks" OFF)
+option(FLOE_MPI "Define floe::mpi (the MPI domain decomposition, include/floe/mpi/) and build its tests; needs an MPI library" OFF)
 
 # Needed for CMAKE_INSTALL_INCLUDEDIR in the install interface below.
 include(GNUInstallDirs)
@@ -82,6 +83,18 @@ add_library(floe_floe INTERFACE)
 add_library(floe::floe ALIAS floe_floe)
 set_target_properties(floe_floe PROPERTIES EXPORT_NAME floe)
 target_link_libraries(floe_floe INTERFACE floe_core floe_io)
+
+# floe::mpi: the MPI layer (include/floe/mpi/) on top of floe::core, linking
+# MPI's C library (MPI::MPI_CXX: the C API from C++; floe uses no C++ bindings).
+# Defined only with FLOE_MPI=ON, so a build without MPI changes in nothing.
+if(FLOE_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  add_library(floe_mpi INTERFACE)
+  add_library(floe::mpi ALIAS floe_mpi)
+  set_target_properties(floe_mpi PROPERTIES EXPORT_NAME mpi)
+  target_link_libraries(floe_mpi INTERFACE floe_core MPI::MPI_CXX)
+  message(STATUS "floe: MPI ${MPI_CXX_VERSION} (${MPIEXEC_EXECUTABLE}); floe::mpi and its tests")
+endif()
 
 # --- SIMD level --------------------------------------------------------------
 # FLOE_SIMD (auto, sse2, avx2, avx512; cmake/simd.cmake) picks the target

@@ -13,6 +13,8 @@ packages=(
   doctest-dev
   nlohmann-json3-dev
   libbenchmark-dev
+  libopenmpi-dev
+  openmpi-bin
   gnuplot-nox
   python3-vtk9
   doxygen

@@ -52,6 +52,33 @@ else()
   message(STATUS "floe: no test sources under tests/; floe_tests not built")
 endif()
 
+# --- MPI tests (FLOE_MPI): one executable of the mpi/*.mpi.cpp cases, run by
+# mpiexec on 1 to 4 ranks, each rank count one ctest entry (label mpi). As
+# root, OpenMPI needs OMPI_ALLOW_RUN_AS_ROOT*; on a two-core machine 3 and 4
+# ranks need --oversubscribe (OpenMPI's flag, added only for OpenMPI). Each
+# entry has a timeout: a rank left waiting in a collective call fails the
+# test instead of hanging it.
+if(FLOE_MPI)
+  file(GLOB floe_mpi_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.mpi.cpp")
+  add_executable(floe_mpi_tests mpi/main.cpp ${floe_mpi_test_sources})
+  target_link_libraries(floe_mpi_tests PRIVATE floe::mpi doctest::doctest floe_warnings floe_dev_simd)
+  set(floe_mpiexec_flags ${MPIEXEC_PREFLAGS})
+  execute_process(COMMAND "${MPIEXEC_EXECUTABLE}" --version
+    OUTPUT_VARIABLE floe_mpiexec_version ERROR_VARIABLE floe_mpiexec_version RESULT_VARIABLE floe_mpiexec_result)
+  if(floe_mpiexec_result EQUAL 0 AND floe_mpiexec_version MATCHES "Open MPI|OpenRTE")
+    list(APPEND floe_mpiexec_flags --oversubscribe)
+  endif()
+  foreach(ranks RANGE 1 4)
+    add_test(NAME mpi.np${ranks}
+      COMMAND "${MPIEXEC_EXECUTABLE}" ${MPIEXEC_NUMPROC_FLAG} ${ranks} ${floe_mpiexec_flags}
+              "$<TARGET_FILE:floe_mpi_tests>" ${MPIEXEC_POSTFLAGS})
+    set_tests_properties(mpi.np${ranks} PROPERTIES
+      LABELS mpi
+      TIMEOUT 120
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_WAIT_POLICY=passive")
+  endforeach()
+endif()
+
 # --- Package tests: floe consumed through install + find_package, and through
 # add_subdirectory, by the small projects in package/ -------------------------
 # The consumers are configured with the parent's generator, compiler, flags
