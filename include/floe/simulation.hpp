@@ -38,7 +38,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <exception>
+#include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace floe {
@@ -99,6 +101,9 @@ public:
     }
     /// Verlet skin, m. Default: 0.1 of the mean diameter at the first neighbour build.
     void set_skin(scalar skin) { contacts_.set_skin(skin); }
+    /// The Verlet skin the next neighbour build uses, m: the one set, or the default for the
+    /// particles now.
+    [[nodiscard]] scalar skin() const noexcept { return contacts_.skin_for(store_); }
     /// After editing `particles()` by hand: forces and neighbour list are renewed before the next step.
     void refresh() noexcept {
         forces_valid_ = false;
@@ -194,6 +199,36 @@ public:
         }
     }
 
+    /// Keeps the particles at the increasing indices `keep` and the bonds between them, and
+    /// drops the rest: a rank's part of a scene in a domain decomposition (mpi/decomposition.hpp).
+    /// The kept particles keep their order, stable ids and state, the kept bonds their order and
+    /// state, the touching pairs among them their springs; the break log stays whole. Throws
+    /// `floe::invalid_argument` for indices that do not increase or are out of range. Not with
+    /// the energy ledger (a part's ledger would not balance).
+    void keep_particles(std::span<const std::uint32_t> keep)
+        requires(!tracks_energy)
+    {
+        const std::size_t n = store_.size();
+        for (std::size_t m = 0; m < keep.size(); ++m)
+            if (keep[m] >= n || (m > 0 && keep[m] <= keep[m - 1]))
+                throw invalid_argument("the particles to keep must be increasing indices below " + std::to_string(n));
+        sim::spring_carry<scalar, history_size> springs;
+        if constexpr (has_contacts) springs.take(store_.ids(), contacts_.list, contacts_.history, n);
+        std::vector<std::uint32_t> new_index(n, bond_store_type::npos);
+        for (std::size_t m = 0; m < keep.size(); ++m) new_index[keep[m]] = static_cast<std::uint32_t>(m);
+        store_.select(keep);
+        if constexpr (has_fields) fields_.select(keep);
+        if constexpr (has_bonds) (void)bonds_.store.select(new_index, bond::swap_parity_of<bond_law, D>);
+        scheduler_.forget_orders();
+        contacts_.list.invalidate();
+        if constexpr (has_contacts) {
+            if (!store_.empty()) {
+                prepare_neighbors();
+                springs.give(store_.ids(), contacts_.list, contacts_.history, store_.size());
+            }
+        }
+    }
+
     // --- threads (sim/thread_scheduler.hpp) --------------------------------------------
     /// Threads for the step (default 1; 0: as many as the scene gains from, see
     /// `auto_work_per_thread`). Results do not depend on the count. Throws
@@ -234,7 +269,12 @@ public:
     }
 
     /// Advances `n` steps. Throws `floe::simulation_error` when the guard trips (at that step).
-    void step(std::size_t n = 1) {
+    void step(std::size_t n = 1) { step_with(n, no_hook{}); }
+    /// Advances `n` steps as `step` does, calling `between(particles())` in each step after the
+    /// integrator's first half (the drift) and before the forces: where a distributed step brings
+    /// its ghosts up to date (mpi/decomposition.hpp). With a hook the step runs on one thread.
+    template <class Between>
+    void step_with(std::size_t n, Between&& between) {
         if (!(clock_.dt > 0.0)) throw invalid_argument("time step is not set (call set_time_step first)");
         if (store_.empty()) throw invalid_argument("the scene is empty: add particles before stepping");
         if constexpr (has_fields) fields_.prepare(store_, clock_.time); // a field refuses here, off the threads
@@ -242,10 +282,10 @@ public:
             time_step_.recheck(store_, clock_.dt, [this] { return critical_time_step(); });
         if constexpr (tracks_energy)
             if (!ledger_.started()) start_ledger();
-        if (guard_.every() == 0) return advance(n);
+        if (guard_.every() == 0) return advance(n, between);
         while (n > 0) {
             const std::size_t m = guard_.steps_before_check(clock_.steps, n);
-            advance(m);
+            advance(m, between);
             n -= m;
             if (guard_.due(clock_.steps)) check();
         }
@@ -364,14 +404,21 @@ private:
             if (part) part->power_in += ledger_type::driven_power(store_, lo, hi);
     }
 
-    void advance(std::size_t n) {
+    /// The step's hook where none is given.
+    struct no_hook {
+        void operator()(store_type&) const noexcept {}
+    };
+    template <class Between>
+    void advance(std::size_t n, Between& between) {
         const auto h = static_cast<scalar>(clock_.dt);
 #ifdef _OPENMP
-        if (const unsigned team = threads(); team > 1) return scheduler_.step(*this, n, h, team);
+        if constexpr (std::is_same_v<std::remove_cvref_t<Between>, no_hook>)
+            if (const unsigned team = threads(); team > 1) return scheduler_.step(*this, n, h, team);
 #endif
         if (!forces_valid_) compute_forces(scalar(0));
         for (std::size_t s = 0; s < n; ++s) {
             integrator::before_force(store_, h);
+            between(store_);
             compute_forces(h);
             integrator::after_force(store_, h);
             clock_.set_step(clock_.steps + 1);

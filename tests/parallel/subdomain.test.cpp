@@ -43,7 +43,7 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 } // namespace
 
 TEST_SUITE("parallel") {
-    TEST_CASE("subdomain: a part with two reaches of ghosts steps its own particles as the whole scene does, to the bit") {
+    TEST_CASE("subdomain: a part with two reaches of ghosts steps its own particles as the whole scene does to the bit") {
         const double d = 0.01;
         const auto sites = floe::scene::hex_sites(8, 40, 1, d);
         // the whole scene: a bonded lattice, then each site moved, spun and set moving a little
@@ -168,5 +168,80 @@ TEST_SUITE("parallel") {
                 CHECK(bare_differ > 0);
             }
         }
+    }
+
+    TEST_CASE("subdomain: keep_particles cuts a stepped scene to a part that goes on as the whole scene does") {
+        const double d = 0.01;
+        sim_type whole = make_sim();
+        for (const auto& s : floe::scene::hex_sites(8, 40, 1, d)) whole.add_particle({.position = {s.x, s.y}, .radius = d / 2});
+        REQUIRE(floe::scene::bond_touching(whole) > 800);
+        std::mt19937 rng(3);
+        std::uniform_real_distribution<double> u(-1.0, 1.0);
+        auto& p = whole.particles();
+        for (std::size_t i = 0; i < p.size(); ++i) { // a squeeze towards the middle and a spin
+            p.v(0)[i] = -0.5 * (p.x(0)[i] - 0.2) + 0.02 * u(rng);
+            p.v(1)[i] = 0.02 * u(rng);
+            p.omega(0)[i] = 10.0 * u(rng);
+        }
+        whole.set_time_step(0.2 * whole.critical_time_step());
+        whole.set_skin(0.1 * d);
+        CHECK(whole.skin() == doctest::Approx(0.1 * d));
+        whole.step(300); // springs loaded, bond histories built
+        REQUIRE(whole.contact_count() > 100);
+
+        std::array<std::vector<double>, 2> x;
+        for (int c = 0; c < 2; ++c) x[std::size_t(c)].assign(p.x(c).begin(), p.x(c).end());
+        const std::array<std::span<const double>, 2> xs = {x[0], x[1]};
+        const std::vector<std::uint64_t> w(p.size(), 1);
+        const auto part = floe::parallel::rcb_partition<2>(xs, w, 2);
+        const double reach = floe::parallel::ghost_reach(d / 2, 0.1 * d, 1.01 * d);
+        const auto ghosts = floe::parallel::ghost_sets<2>(xs, part, 2.0 * reach);
+        std::vector<std::uint32_t> keep;
+        for (std::size_t i = 0; i < p.size(); ++i)
+            if (part.part[i] == 0) keep.push_back(std::uint32_t(i));
+        keep.insert(keep.end(), ghosts[0].begin(), ghosts[0].end());
+        std::sort(keep.begin(), keep.end());
+
+        sim_type cut = whole; // a copy, cut down
+        cut.keep_particles(keep);
+        REQUIRE(cut.particles().size() == keep.size());
+        CHECK(cut.bonds().size() < whole.bonds().size());
+        whole.step(1);
+        std::size_t calls = 0;
+        cut.step_with(1, [&](sim_type::store_type&) { ++calls; }); // a hook that changes nothing
+        CHECK(calls == 1);
+        std::size_t differ = 0, owned = 0;
+        const auto& pc = cut.particles();
+        for (std::size_t m = 0; m < keep.size(); ++m) {
+            const std::size_t i = keep[m];
+            CHECK(pc.ids()[m] == p.ids()[i]);
+            if (part.part[i] != 0) continue;
+            ++owned;
+            for (int c = 0; c < 2; ++c)
+                differ += !same_bits(p.x(c)[i], pc.x(c)[m]) + !same_bits(p.v(c)[i], pc.v(c)[m]) + !same_bits(p.f(c)[i], pc.f(c)[m]);
+            differ += !same_bits(p.omega(0)[i], pc.omega(0)[m]) + !same_bits(p.torque(0)[i], pc.torque(0)[m]);
+        }
+        CHECK(owned > 100);
+        CHECK(differ == 0);
+        CHECK_THROWS_WITH_AS(cut.keep_particles(std::vector<std::uint32_t>{3, 2}), doctest::Contains("increasing"),
+                             floe::invalid_argument);
+    }
+
+    TEST_CASE("subdomain: step_with calls its hook after the drift and before the forces once a step") {
+        const double d = 0.01;
+        const auto make = [&] {
+            sim_type s = make_sim();
+            for (int k = 0; k < 3; ++k) s.add_particle({.position = {double(k) * 0.99 * d, 0.0}, .velocity = {0.1, 0.0}, .radius = d / 2});
+            s.set_time_step(0.1 * s.critical_time_step());
+            return s;
+        };
+        sim_type a = make(), b = make();
+        std::vector<double> seen;
+        a.step_with(5, [&](sim_type::store_type& p) { seen.push_back(p.x(0)[0]); });
+        b.step(5);
+        REQUIRE(seen.size() == 5);
+        CHECK(seen[0] > 0.0);                          // after the first drift
+        CHECK(seen[4] == a.particles().x(0)[0]);       // the positions the last forces saw
+        CHECK(same_bits(a.particles().f(0)[1], b.particles().f(0)[1])); // and nothing else changed
     }
 }

@@ -204,3 +204,35 @@ TEST_CASE_TEMPLATE("particle_store: set_mass carries a weight and scales the ine
     CHECK_THROWS_WITH_AS(p.set_mass(0, 0.0), doctest::Contains("mass"), floe::invalid_argument);
     CHECK_THROWS_AS(p.set_mass(0, std::numeric_limits<double>::quiet_NaN()), floe::invalid_argument);
 }
+
+TEST_CASE_TEMPLATE("particle_store: select keeps a part in the given order with its ids and state and forgets the rest", Dim,
+                   floe::disk2d<double>, floe::sphere3d<float>) {
+    using S = typename Dim::scalar;
+    floe::particle_store<Dim> store(floe_test::make_dimension<Dim>());
+    store.add_material(floe_test::ice<S>());
+    for (int i = 0; i < 6; ++i) {
+        store.add(spec_at<Dim>(0.1 * i, 0.01 * (i + 1)));
+        store.set_velocity(std::size_t(i), floe_test::axis_vector<Dim>(1, double(i)));
+    }
+    store.set_mass(4, S(7));
+    const std::uint32_t keep[] = {4, 1, 5};
+    store.select(keep);
+    REQUIRE(store.size() == 3);
+    const floe::particle_id ids[] = {4, 1, 5};
+    for (std::size_t m = 0; m < 3; ++m) {
+        CAPTURE(m);
+        CHECK(store.ids()[m] == ids[m]);
+        CHECK(store.index_of(ids[m]) == m);
+        CHECK(store.radius()[m] == S(0.01 * (ids[m] + 1)));
+        CHECK(store.velocity(m) == floe_test::axis_vector<Dim>(1, double(ids[m])));
+    }
+    CHECK(store.mass()[0] == S(7)); // a set mass goes with its particle
+    for (const floe::particle_id gone : {0u, 2u, 3u})
+        CHECK_THROWS_WITH_AS((void)store.index_of(gone), doctest::Contains("unknown particle id"), floe::invalid_argument);
+    CHECK(store.add(spec_at<Dim>(1.0, 0.01)) == 6); // new ids follow the largest ever given
+    CHECK(store.index_of(6) == 3);
+    const std::uint32_t twice[] = {0, 0}, beyond[] = {9};
+    CHECK_THROWS_WITH_AS(store.select(twice), doctest::Contains("kept twice"), floe::invalid_argument);
+    CHECK_THROWS_WITH_AS(store.select(beyond), doctest::Contains("out of range"), floe::invalid_argument);
+    CHECK(store.size() == 4); // a refused select changes nothing
+}

@@ -217,12 +217,18 @@ public:
         });
     }
 
+    /// The skin the next build uses for `p`: the one set, or the default.
+    [[nodiscard]] scalar skin_for(const store_type& p) const noexcept { return skin_set ? skin : default_skin(p); }
+
 private:
     /// The skin's default: 0.2 of the mean radius of `p`.
-    void set_default_skin(const store_type& p) {
+    [[nodiscard]] static scalar default_skin(const store_type& p) noexcept {
         double mean = 0.0;
         for (scalar r : p.radius()) mean += double(r);
-        skin = scalar(0.2 * mean / double(std::max<std::size_t>(p.size(), 1)));
+        return scalar(0.2 * mean / double(std::max<std::size_t>(p.size(), 1)));
+    }
+    void set_default_skin(const store_type& p) {
+        skin = default_skin(p);
         list.set_skin(skin);
         skin_set = true;
     }

@@ -59,6 +59,15 @@ public:
             if constexpr (requires { f.permute(order); }) f.permute(order);
         });
     }
+    /// After the particles were cut down to a part (particle_store::select: keep[new] = old).
+    /// A field that keeps per-particle state (it has `permute`) must have `select` too.
+    void select(std::span<const std::uint32_t> keep) {
+        each([&](auto& f) {
+            if constexpr (requires { f.select(keep); }) f.select(keep);
+            else static_assert(!requires { f.permute(keep); },
+                               "this field keeps per-particle state but cannot be cut down to a part (no select)");
+        });
+    }
     /// The energy the fields store under gravity g, J.
     [[nodiscard]] double energy(const particle_store<Dim>& p, const typename Dim::vector& g) const {
         double e = 0.0;

@@ -103,6 +103,42 @@ public:
         apply(slot_);
     }
 
+    /// After the particles were cut down to a part (`new_index[old]`, npos for a particle
+    /// dropped; particle_store::select): keeps the bonds whose two particles stay, in their
+    /// order, their particles renamed (keeping first < second: a bond whose ends swap gets
+    /// history field k times parity[k], as in `renumber`). Returns the kept bonds' old indices.
+    std::vector<std::uint32_t> select(std::span<const std::uint32_t> new_index,
+                                      const std::array<signed char, std::size_t(NH)>& parity) {
+        std::vector<std::uint32_t> kept;
+        for (std::size_t b = 0; b < size(); ++b)
+            if (new_index[i_[b]] != npos && new_index[j_[b]] != npos) kept.push_back(static_cast<std::uint32_t>(b));
+        const auto apply = [&](auto& v) {
+            auto old = v;
+            v.resize(kept.size());
+            for (std::size_t m = 0; m < kept.size(); ++m) v[m] = old[kept[m]];
+        };
+        apply(i_);
+        apply(j_);
+        for (auto& v : c_) apply(v);
+        for (auto& v : h_) apply(v);
+        apply(alive_);
+        apply(slot_);
+        intact_ = 0;
+        for (std::size_t m = 0; m < kept.size(); ++m) {
+            std::uint32_t a = new_index[i_[m]], c = new_index[j_[m]];
+            if (a > c) {
+                std::swap(a, c);
+                for (std::size_t k = 0; k < std::size_t(NH); ++k)
+                    if (parity[k] < 0) h_[k][m] = -h_[k][m];
+            }
+            i_[m] = a;
+            j_[m] = c;
+            slot_[m] = npos;
+            intact_ += alive_[m] != 0;
+        }
+        return kept;
+    }
+
     /// Every field in a fixed order, for checkpoints (io/checkpoint.hpp); loading fails
     /// (`ar.fail`) when the fields disagree in length (the simulation checks the indices).
     template <class Archive>

@@ -171,7 +171,8 @@ public:
 
     /// Index of the particle with stable id `id`. Throws for an unknown id.
     [[nodiscard]] std::size_t index_of(particle_id id) const {
-        if (id >= index_of_.size()) throw invalid_argument("unknown particle id " + std::to_string(id));
+        if (id >= index_of_.size() || index_of_[id] == unknown)
+            throw invalid_argument("unknown particle id " + std::to_string(id));
         return index_of_[id];
     }
 
@@ -208,8 +209,24 @@ public:
     /// permutation of 0..size()-1). Stable ids stay with their particles.
     void permute(std::span<const std::uint32_t> order) {
         if (order.size() != size()) throw invalid_argument("a permutation must cover every particle");
+        select(order);
+    }
+
+    /// Keeps the particles at indices keep[0], keep[1], ... (in that order) and drops the rest:
+    /// a part of a scene (a rank's share in mpi/). Stable ids stay with their particles; a
+    /// dropped particle's id is unknown afterwards (`index_of` throws), and ids of particles
+    /// added later follow the largest id ever given. Throws `floe::invalid_argument` for an index
+    /// out of range or twice.
+    void select(std::span<const std::uint32_t> keep) {
+        std::vector<std::uint8_t> seen(size(), 0);
+        for (const std::uint32_t i : keep) {
+            if (i >= size()) throw invalid_argument("particle index " + std::to_string(i) + " is out of range");
+            if (seen[i]++ != 0) throw invalid_argument("particle index " + std::to_string(i) + " is kept twice");
+        }
+        const std::vector<std::uint32_t> order(keep.begin(), keep.end());
         const auto apply = [&](auto& v) {
             auto old = v;
+            v.resize(order.size());
             for (std::size_t n = 0; n < order.size(); ++n) v[n] = old[order[n]];
         };
         for (auto& c : x_) apply(c);
@@ -226,6 +243,7 @@ public:
         apply(material_);
         apply(motion_);
         apply(id_);
+        std::fill(index_of_.begin(), index_of_.end(), unknown);
         for (std::size_t n = 0; n < id_.size(); ++n) index_of_[id_[n]] = static_cast<std::uint32_t>(n);
     }
 
@@ -269,6 +287,7 @@ private:
     std::vector<std::uint16_t> material_;
     std::vector<motion> motion_;
     std::vector<particle_id> id_;
+    static constexpr std::uint32_t unknown = 0xffffffffu; // index_of_ of an id not in the store
     std::vector<std::uint32_t> index_of_;
     std::vector<material<S>> materials_;
 };
