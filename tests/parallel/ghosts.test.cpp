@@ -81,7 +81,7 @@ void check_pairs_covered(const points<D>& p, const floe::parallel::partition<D>&
 } // namespace
 
 TEST_SUITE("parallel") {
-    TEST_CASE("ghosts: random points in 2D and 3D, 2 to 7 parts: the ghost sets are the brute-force sets") {
+    TEST_CASE("ghosts: random points in 2D and 3D in 2 to 7 parts have the brute-force ghost sets") {
         std::mt19937 rng(5);
         std::uniform_real_distribution<double> u(0.0, 1.0);
         points<2> p2;
@@ -108,7 +108,7 @@ TEST_SUITE("parallel") {
             }
     }
 
-    TEST_CASE("ghosts: a bonded lattice in strips as narrow as the reach, and its corners") {
+    TEST_CASE("ghosts: a bonded lattice in strips as narrow as the reach and at its corners") {
         const double d = 1.0;
         // 2D: a beam of two rows, 48 and 47 sites, in 48 strips about d wide, narrower than the
         // reach, 1.2 d (2 r + a skin of 0.2 d)
@@ -162,7 +162,7 @@ TEST_SUITE("parallel") {
         CHECK(most == 7);
     }
 
-    TEST_CASE("ghosts: a bond longer than the reach is refused by name; bad reaches are refused") {
+    TEST_CASE("ghosts: a bond longer than the reach is refused by name and so are bad reaches") {
         points<2> p;
         for (double x : {0.0, 1.0, 3.5}) {
             p.x[0].push_back(x);

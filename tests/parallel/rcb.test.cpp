@@ -99,7 +99,7 @@ int levels(int parts) { return parts <= 1 ? 0 : std::bit_width(unsigned(parts - 
 } // namespace
 
 TEST_SUITE("parallel") {
-    TEST_CASE("rcb: doubles keep their order as keys, and the cut is the smallest coordinate that reaches the target") {
+    TEST_CASE("rcb: doubles keep their order as keys and the cut is the smallest coordinate that reaches the target") {
         std::vector<double> v = {-1e300, -2.5, -std::numeric_limits<double>::denorm_min(), -0.0, 0.0,
                                  std::numeric_limits<double>::denorm_min(), 1e-300, 0.2, 0.3, 1.0, 1e300};
         for (std::size_t k = 0; k + 1 < v.size(); ++k) {
@@ -118,7 +118,7 @@ TEST_SUITE("parallel") {
         CHECK(floe::parallel::rcb_cut(0.0, 1.0, 4, below) == 1.0); // never reached: the upper end
     }
 
-    TEST_CASE("rcb: random points, unit and varied weights, 1 to 7 parts: tiled, and balanced within the rounding of each level") {
+    TEST_CASE("rcb: random points with unit and varied weights in 1 to 7 parts are tiled and balanced within the rounding of each level") {
         for (const std::uint64_t max_w : {std::uint64_t(1), std::uint64_t(5)}) {
             const auto p2 = random_points<2>(1000, 3, max_w);
             const auto p3 = random_points<3>(1000, 4, max_w);
@@ -160,7 +160,7 @@ TEST_SUITE("parallel") {
         }
     }
 
-    TEST_CASE("rcb: a hexagonal lattice is cut between rows and columns, never through them") {
+    TEST_CASE("rcb: a hexagonal lattice is cut between its columns and never through them") {
         // 40 columns x 9 rows, d = 1: the beam's longest side is cut first, across the columns
         const auto sites = floe::scene::hex_sites(9, 40, 1, 1.0);
         points<2> p;
@@ -189,7 +189,7 @@ TEST_SUITE("parallel") {
         }
     }
 
-    TEST_CASE("rcb: more parts than distinct positions leave parts empty, which the weights show") {
+    TEST_CASE("rcb: more parts than distinct positions leave parts empty and the weights show it") {
         points<2> p;
         for (int k = 0; k < 3; ++k) {
             p.x[0].push_back(double(k));
