@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace floe::mpi {
@@ -80,6 +81,18 @@ public:
         std::vector<double> a = lo, b = hi;
         detail::check(MPI_Allreduce(a.data(), lo.data(), int(lo.size()), MPI_DOUBLE, MPI_MIN, comm_), "MPI_Allreduce (min)");
         detail::check(MPI_Allreduce(b.data(), hi.data(), int(hi.size()), MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce (max)");
+    }
+    /// The largest `x` over all ranks and the `who` of the rank that has it (the lowest rank of
+    /// equal ones).
+    [[nodiscard]] std::pair<double, std::uint32_t> max_at(double x, std::uint32_t who) const {
+        struct {
+            double value;
+            int rank;
+        } in{x, rank_}, out{};
+        detail::check(MPI_Allreduce(&in, &out, 1, MPI_DOUBLE_INT, MPI_MAXLOC, comm_), "MPI_Allreduce (maxloc)");
+        std::uint32_t id = who;
+        detail::check(MPI_Bcast(&id, 1, MPI_UINT32_T, out.rank, comm_), "MPI_Bcast");
+        return {out.value, id};
     }
     /// Whether `x` holds on any rank.
     [[nodiscard]] bool any(bool x) const {
