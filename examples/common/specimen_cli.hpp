@@ -96,7 +96,7 @@ public:
                                     "200 GPa for platens)"}},
             {"drive", {"constant", "how the tool moves: 'constant' at --speed throughout (the paper's), 'adaptive' "
                                    "up to --drive-max-factor x --speed while no bond is near its strength, back at "
-                                   "--speed before the first break (measure/quasi_static_drive.hpp)"}},
+                                   "--speed before each break (measure/quasi_static_drive.hpp)"}},
             {"drive-max-factor", {value(floe::measure::drive_options{}.max_factor),
                                   "adaptive drive: top speed over --speed (>= 1)"}},
             {"drive-ramp", {value(floe::measure::drive_options{}.ramp_time),
@@ -106,6 +106,12 @@ public:
                                "is back at --speed, in (0, 1]"}},
             {"drive-margin", {value(floe::measure::drive_options{}.margin),
                               "adaptive drive: safety factor (>= 1) on the predicted rise of that ratio while slowing down"}},
+            {"drive-resume-below", {value(floe::measure::drive_options{}.resume_below),
+                                    "adaptive drive: after a break, speed up again once that ratio is below this and no "
+                                    "bond broke for --drive-settle, in [0, --drive-slow-at) (0: --speed from the first "
+                                    "break on)"}},
+            {"drive-settle", {value(floe::measure::drive_options{}.settle_time),
+                              "adaptive drive: s without a new break before it speeds up again"}},
             {"modulus-from", {"gauge", "E_s from 'gauge' (on the specimen) or 'tool' (pin/plate travel)"}},
             {"sample", {"1e-4", "curve sample interval, s of simulated time"}},
             {"stop-drop", {"0.5", "stop when the load falls below this fraction of P_max"}},
@@ -350,6 +356,11 @@ inline run::params to_params(const options& o) {
     if (dr.slow_at > 1.0) throw usage_error(fmt::format("--drive-slow-at must lie in (0, 1], got {}", o.str("drive-slow-at")));
     dr.margin = o.num("drive-margin");
     if (dr.margin < 1.0) throw usage_error(fmt::format("--drive-margin must be at least 1, got {}", o.str("drive-margin")));
+    dr.resume_below = o.num("drive-resume-below", false, true);
+    if (!(dr.resume_below < dr.slow_at))
+        throw usage_error(fmt::format("--drive-resume-below must lie in [0, --drive-slow-at), got {}",
+                                      o.str("drive-resume-below")));
+    dr.settle_time = o.num("drive-settle");
     const std::string from = o.str("modulus-from");
     if (from != "gauge" && from != "tool") throw usage_error("--modulus-from must be 'gauge' or 'tool'");
     p.test.modulus_from = from == "gauge" ? floe::measure::deformation::gauge : floe::measure::deformation::tool;

@@ -91,6 +91,7 @@ inline std::string to_json(const run::report& r) {
         .add("drive_max_factor", r.in.adaptive() ? r.in.test.drive.max_factor : 1.0)
         .add("drive_top_speed", r.outcome.drive.top_reached)
         .add("drive_base_from", r.in.adaptive() && r.outcome.drive.base_since >= 0.0 ? r.outcome.drive.base_since : nan)
+        .add("drive_resumes", r.in.adaptive() ? double(r.outcome.drive.resumes) : 0.0)
         .add("drive_base_utilisation", r.in.adaptive() && r.outcome.drive.base_since >= 0.0
                                            ? r.outcome.drive.base_utilisation
                                            : nan)
@@ -255,12 +256,14 @@ inline int print_report(const run::report& r, bool json) {
                floe::simd_level, floe::simd_lanes<double>);
     if (p.adaptive()) {
         const auto& dr = r.outcome.drive;
-        fmt::print("adaptive drive: up to {:g} x {:g} m/s (reached {:.4g} m/s); {}; speed at the first break {}\n",
+        fmt::print("adaptive drive: up to {:g} x {:g} m/s (reached {:.4g} m/s); {}; sped up again after a break {} "
+                   "time{}; speed at the first break {}\n",
                    p.test.drive.max_factor, p.speed, dr.top_reached,
-                   dr.base_since >= 0.0 ? fmt::format("back at {:g} m/s from t = {:.4f} s (most loaded bond at {:.3f} "
+                   dr.base_since >= 0.0 ? fmt::format("first back at {:g} m/s at t = {:.4f} s (most loaded bond at {:.3f} "
                                                       "of its strength)",
                                                       p.speed, dr.base_since, dr.base_utilisation)
                                         : std::string("never back at the base speed"),
+                   dr.resumes, dr.resumes == 1 ? "" : "s",
                    r.outcome.speed_at_first_break > 0.0 ? fmt::format("{:.4g} m/s", r.outcome.speed_at_first_break)
                                                         : std::string("- (no break)"));
     }

@@ -36,17 +36,22 @@ TEST_SUITE("examples") {
         CHECK_FALSE(p.adaptive());
         CHECK(p.top_speed() == p.speed);
         const auto a = params_of(test_kind::bending, {"--drive", "adaptive", "--drive-max-factor", "8", "--drive-ramp",
-                                                      "0.02", "--drive-slow-at", "0.9", "--drive-margin", "1.5"});
+                                                      "0.02", "--drive-slow-at", "0.9", "--drive-margin", "1.5",
+                                                      "--drive-resume-below", "0.5", "--drive-settle", "0.02"});
         CHECK(a.adaptive());
         CHECK(a.test.drive.max_factor == 8.0);
         CHECK(a.test.drive.ramp_time == 0.02);
         CHECK(a.test.drive.slow_at == 0.9);
         CHECK(a.test.drive.margin == 1.5);
+        CHECK(a.test.drive.resume_below == 0.5);
+        CHECK(a.test.drive.settle_time == 0.02);
         CHECK(a.top_speed() == doctest::Approx(8 * a.speed));
         // the defaults are the library's
         const auto d = params_of(test_kind::compression, {"--drive", "adaptive"});
         CHECK(d.test.drive.max_factor == floe::measure::drive_options{}.max_factor);
         CHECK(d.test.drive.slow_at == floe::measure::drive_options{}.slow_at);
+        CHECK(d.test.drive.resume_below == floe::measure::drive_options{}.resume_below);
+        CHECK(d.test.drive.settle_time == floe::measure::drive_options{}.settle_time);
     }
 
     TEST_CASE("specimen options: bad --drive values are refused with a message naming the option") {
@@ -60,6 +65,12 @@ TEST_SUITE("examples") {
         CHECK(refusal(k, {"--drive-ramp", "0"}).find("--drive-ramp must be positive") != std::string::npos);
         CHECK(refusal(k, {"--drive-slow-at", "1.2"}).find("--drive-slow-at must lie in (0, 1]") != std::string::npos);
         CHECK(refusal(k, {"--drive-margin", "0.8"}).find("--drive-margin must be at least 1") != std::string::npos);
+        CHECK(refusal(k, {"--drive-resume-below", "0.99"}).find("--drive-resume-below must lie in [0, --drive-slow-at)") !=
+              std::string::npos);
+        CHECK(refusal(k, {"--drive-resume-below", "-0.1"}).find("--drive-resume-below must not be negative") !=
+              std::string::npos);
+        CHECK(refusal(k, {"--drive-resume-below", "0"}).empty());
+        CHECK(refusal(k, {"--drive-settle", "0"}).find("--drive-settle must be positive") != std::string::npos);
         CHECK(refusal(test_kind::compression, {"--plates", "platen", "--drive", "adaptive"}).empty());
         CHECK(refusal(test_kind::compression, {"--plates", "platen"}).empty());
         CHECK(refusal(k, {"--drive", "adaptive", "--drive-max-factor", "1"}).empty());

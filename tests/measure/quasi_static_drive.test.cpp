@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 // The adaptive drive (measure/quasi_static_drive.hpp): its speed law (the top speed far from
 // failure, raised-cosine ramps of bounded acceleration, back at the base speed before the most
-// loaded bond reaches `slow_at`, and at once after a break), its checks, and in a specimen test
-// the travel it sums against the pin's (and the top platen's) own, the base speed at the first
-// break, a run resumed from a checkpoint, and (validation) E_s and the strength within 1 % of the
-// constant drive, in bending and between platens.
+// loaded bond reaches `slow_at`, at once after a break, up again once a break has settled), its
+// checks, and in a specimen test the travel it sums against the pin's (and the top platen's) own,
+// the base speed at the first break, a run resumed from a checkpoint, and (validation) E_s and the
+// strength within 1 % of the constant drive, in bending and in compression.
 #include "../support/test_support.hpp"
 
 #include <floe/field/walls.hpp>
@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <numbers>
@@ -174,16 +175,86 @@ TEST_SUITE("measure") {
         }
     }
 
-    TEST_CASE("adaptive drive: a broken bond sets the base speed at once and for good") {
+    TEST_CASE("adaptive drive: a broken bond sets the base speed at once and with resume_below = 0 for good") {
+        drive_options o = adaptive();
+        o.resume_below = 0.0;
         drive_state st;
-        quasi_static_drive drive(adaptive(), st, v0);
+        quasi_static_drive drive(o, st, v0);
         drive.advance(drive.top_speed(), 0.01);
-        drive.observe(0.02, 0.5, true);
+        drive.observe(0.02, 0.5, 1);
         CHECK(drive.locked());
         CHECK(drive.speed(0.02) == v0);
-        drive.observe(0.03, 0.01, false); // the load fell: still the base speed
+        drive.observe(0.5, 0.01, 1); // the load fell, long ago: still the base speed
         CHECK(drive.speed(1.0) == v0);
         CHECK(st.base_since == doctest::Approx(0.02));
+        CHECK(st.resumes == 0);
+    }
+
+    TEST_CASE("adaptive drive: after a break it speeds up again once no bond broke for settle_time and r is below resume_below") {
+        const drive_options o = adaptive();
+        drive_state st;
+        quasi_static_drive drive(o, st, v0);
+        drive.advance(drive.top_speed(), 0.01);
+        drive.observe(0.01, 0.3, 0); // fast, the slope 0.3 / 0.4 mm
+        const double slope_before = st.slope;
+        REQUIRE(slope_before > 0.0);
+        drive.observe(0.02, 0.5, 2); // two bonds broke: at v0 at once
+        CHECK(drive.speed(0.02) == v0);
+        drive.observe(0.02 + 0.5 * o.settle_time, 0.3, 2); // not settled yet
+        CHECK(drive.locked());
+        drive.observe(0.02 + 0.9 * o.settle_time, 0.3, 3); // another break: the wait starts again
+        drive.observe(0.02 + 1.5 * o.settle_time, 0.3, 3);
+        CHECK(drive.locked());
+        drive.observe(0.02 + 2.0 * o.settle_time, 0.95, 3); // settled, but a bond is near its strength
+        CHECK(drive.locked());
+        const double t = 0.02 + 2.5 * o.settle_time;
+        drive.observe(t, o.resume_below - 0.01, 3); // settled and far from failure: up again
+        CHECK_FALSE(drive.locked());
+        CHECK(st.resumes == 1);
+        CHECK(drive.speed(t) == v0);
+        CHECK(drive.speed(t + o.ramp_time) == doctest::Approx(drive.top_speed()));
+        // the rise after a resume is assumed at least as steep as before the break
+        CHECK(drive.rise_per_travel(st.origin_u, st.origin_r) >= slope_before);
+        // and a break during the ramp: v0 at once
+        drive.observe(t + 0.5 * o.ramp_time, 0.75, 4);
+        CHECK(drive.locked());
+        CHECK(drive.speed(t + 0.5 * o.ramp_time) == v0);
+    }
+
+    TEST_CASE("adaptive drive: resumed after a break it is back at the base speed before r reaches resume_below") {
+        // the synthetic specimen: r = u / u_1 up to the first break, where r drops to 0.1 and then
+        // rises at the same rate up to the second break at r = 1; every break is at v0
+        const drive_options o = adaptive();
+        drive_state st;
+        quasi_static_drive drive(o, st, v0);
+        const double u_1 = 1.5e-3, step = 1e-6;
+        double t = 0.0, u_break = -1.0, worst = 0.0, fastest = 0.0;
+        std::uint64_t broken = 0;
+        bool again = false;
+        for (int k = 0; k < 200000 && !again; ++k) {
+            for (int s = 0; s < 100; ++s) {
+                drive.advance(drive.speed(t), step);
+                t += step;
+            }
+            const double u = drive.travelled();
+            const double r = u_break < 0.0 ? u / u_1 : 0.1 + (u - u_break) / u_1;
+            if (r >= 1.0) {
+                CHECK(drive.speed(t) == doctest::Approx(v0).epsilon(1e-12));
+                if (u_break < 0.0) u_break = u;
+                else again = true;
+                ++broken;
+            } else if (st.resumes > 0 && drive.speed(t) > v0 * (1 + 1e-12)) {
+                worst = std::max(worst, r);
+                fastest = std::max(fastest, drive.speed(t));
+            }
+            drive.observe(t, r, broken);
+        }
+        REQUIRE(again);
+        CHECK(st.resumes == 1); // one resume per break: none while it waits at v0 for the next
+        MESSAGE("after the resume: up to " << fastest / v0 << " v0, faster than v0 up to r = " << worst);
+        CHECK(fastest > 0.5 * drive.top_speed());
+        CHECK(worst <= o.resume_below); // faster than v0 only below resume_below
+        CHECK(worst > o.resume_below - 0.1); // and not long before
     }
 
     TEST_CASE("adaptive drive: a factor of 1 is the constant drive") {
@@ -216,6 +287,9 @@ TEST_SUITE("measure") {
         refused([](drive_options& o) { o.slow_at = 0.0; }, "slow-at");
         refused([](drive_options& o) { o.slow_at = 1.5; }, "slow-at");
         refused([](drive_options& o) { o.margin = 0.9; }, "margin");
+        refused([](drive_options& o) { o.resume_below = o.slow_at; }, "resume-below");
+        refused([](drive_options& o) { o.resume_below = -0.1; }, "resume-below");
+        refused([](drive_options& o) { o.settle_time = 0.0; }, "settle time");
         drive_state st;
         CHECK_THROWS_AS(quasi_static_drive(adaptive(), st, 0.0), floe::invalid_argument);
         CHECK_NOTHROW(adaptive().validate());
@@ -274,7 +348,7 @@ TEST_SUITE("measure") {
         CHECK(a.drive.travelled == b.drive.travelled);
     }
 
-    TEST_CASE("adaptive drive: the top platen moves with the drive, its travel the summed one") {
+    TEST_CASE("adaptive drive: the top platen moves with the drive and its travel is the summed one") {
         block b(0.02, v0);
         const double y0 = b.platen_y();
         floe::measure::test_options opt;
@@ -289,8 +363,8 @@ TEST_SUITE("measure") {
 }
 
 TEST_SUITE("validation") {
-    TEST_CASE("validation: the adaptive drive with platens gives E_s and sigma_c of the constant drive within 1 % at d = 20 mm") {
-        // 1 %: the bending test's tolerance; measured +0.05 % (E_s) and +0.00 % (sigma_c), in 55 % of the steps
+    TEST_CASE("validation: the adaptive drive with platens resumes after the first breaks and gives E_s and sigma_c of the constant drive within 1 % at d = 20 mm") {
+        // 1 %: the bending test's tolerance; measured -0.05 % (E_s) and -0.00 % (sigma_c), in 46 % of the steps
         constexpr double tolerance = 0.01;
         block c(0.02, v0), a(0.02, v0);
         floe::measure::test_options opt;
@@ -304,7 +378,43 @@ TEST_SUITE("validation") {
                        << a.sim.step_count());
         CHECK(floe_test::rel_err(fast.result.modulus, base.result.modulus) < tolerance);
         CHECK(floe_test::rel_err(fast.result.strength, base.result.strength) < tolerance);
-        CHECK(a.sim.step_count() < c.sim.step_count());
+        CHECK(fast.drive.resumes >= 1); // the first breaks come at a fraction of P_max: it sped up again
+        CHECK(2 * a.sim.step_count() < c.sim.step_count());
+    }
+
+    TEST_CASE("validation: a compression run resumed from a checkpoint taken after the drive sped up again has every bit of the run that never stopped") {
+        floe::measure::test_options opt;
+        opt.drive = adaptive();
+        block whole(0.02, v0);
+        const auto a = floe::measure::run_specimen_test(whole.sim, whole.sp, opt, [](double, double) {});
+        REQUIRE(a.failed);
+        REQUIRE(a.drive.resumes >= 1);
+
+        const auto path = std::filesystem::temp_directory_path() / "floe-drive-test-resume-compression.ckpt";
+        block first(0.02, v0);
+        floe::measure::test_state st;
+        int after = 0; // samples since the resume: stop in its ramp
+        const auto stop_at = [&](const auto&, const floe::measure::test_state& s) {
+            return s.drive.resumes == 0 || ++after < 25;
+        };
+        (void)floe::measure::run_specimen_test(first.sim, first.sp, opt, st, [](double, double) {}, stop_at);
+        REQUIRE(st.drive.resumes == 1);
+        REQUIRE(st.drive.duration > 0.0);
+        floe::io::save_checkpoint(path, first.sim, st);
+
+        block resumed(0.02, v0);
+        floe::measure::test_state st2;
+        floe::io::load_checkpoint(path, resumed.sim, st2);
+        std::filesystem::remove(path);
+        const auto b = floe::measure::run_specimen_test(resumed.sim, resumed.sp, opt, st2, [](double, double) {},
+                                                        [](const auto&, const floe::measure::test_state&) { return true; });
+        REQUIRE(a.curve.size() == b.curve.size());
+        for (std::size_t k = 0; k < a.curve.size(); ++k) {
+            CHECK(a.curve[k].deflection == b.curve[k].deflection);
+            CHECK(a.curve[k].load == b.curve[k].load);
+        }
+        CHECK(a.drive.travelled == b.drive.travelled);
+        CHECK(a.drive.resumes == b.drive.resumes);
     }
 
     TEST_CASE("validation: the adaptive drive gives E_s and sigma_f of the constant drive within 1 % at d = 10 mm") {

@@ -54,7 +54,7 @@ namespace floe::io {
 
 /// Version of the checkpoint layout this build writes and reads. Raised whenever a field of
 /// any serialized class is added, removed or reordered.
-inline constexpr std::uint32_t checkpoint_format_version = 2;
+inline constexpr std::uint32_t checkpoint_format_version = 3;
 
 namespace checkpoint_detail {
 

@@ -1,17 +1,17 @@
 // SPDX-License-Identifier: MIT
 /// @file
 /// `quasi_static_drive`: a servo on the speed of a specimen test's tool (the bending pin, the
-/// compression test's top plate or top platen), as servo-controlled DEM lab tests run (PFC's and Yade's
-/// servos on the unbalanced force or on the proximity to failure): fast while no bond is near
-/// its strength, at the base speed v0 (the paper's) before and through fracture.
+/// compression test's top plate or top platen), as servo-controlled DEM lab tests run (PFC's
+/// and Yade's servos on the unbalanced force or on the proximity to failure): fast while no
+/// bond is near its strength, at the base speed v0 (the paper's) before and through each break.
 ///
 /// The criterion is the utilisation of the most loaded intact bond,
 ///
 ///   r = max over intact bonds of max(sigma_max / sigma_b, tau_max / tau_b)
 ///
 /// (the bond law's own break test, `check(...).utilisation`: r = 1 is the first break), measured
-/// each load-curve sample, with the tool travel u at which it was measured, and whether any bond
-/// broke yet.
+/// each load-curve sample, with the tool travel u at which it was measured, and the count of
+/// broken bonds.
 ///
 /// The speed law. The speed moves between v0 and the top speed F v0 (F = `max_factor`) only by
 /// raised-cosine transitions,
@@ -29,14 +29,31 @@
 ///     the most loaded bond reaches r_s. dr/du is the larger of the secant r / u and the slope
 ///     over the last stretch of travel (between 20 % and 44 % of the travel back, see `observe`),
 ///     since contacts that stiffen as they are pressed make r(u) convex;
-///  3. stays at v0 until the run ends once it is there, or once any bond broke (then at once,
-///     from whatever speed: a break the prediction missed is not waited for).
+///  3. goes to v0 at once on any break, from whatever speed (a break the prediction missed is
+///     not waited for), and holds v0 once it is there;
+///  4. speeds up again after a break once the specimen has settled and is far from failure: no
+///     new break for T_q (`settle_time`) and r below r_q (`resume_below`). It then ramps up to
+///     F v0 and plans the slow-down as in 2, but to be back at v0 by r_q, with dr/du measured
+///     from the travel and r of the resume (the secant and the slope marks start there) and at
+///     least the slope planned with before the break (just after a resume there is no travel to
+///     measure a slope over). It resumes once per break or burst of breaks: back at v0 by r_q,
+///     it waits at v0 for the next break. r_q = 0 holds v0 from the first break on.
 /// The tool's travel is the integral of v, summed step by step by the caller (`advance`).
 ///
-/// The defaults (F = 20, T_r = 0.01 s, r_s = 0.99, m = 1.2) keep E_s and sigma_f within 1 % of
-/// the constant drive on the paper's bending beam at d = 20 to 2.5 mm (docs/model.md, "The
-/// adaptive drive"): T_r spans two periods of the beam's lowest bending mode (about 5 ms), so
-/// the ramps leave little ringing, and the tool is at v0 before the most loaded bond passes
+/// Why 4, and why back at v0 by r_q: in compression the first bonds break at about a third of
+/// P_max, r falls back well below r_q as the load spreads, and no bond breaks again until close
+/// to the peak, so a drive held at v0 from the first break spends most of the run at v0. But past
+/// the first breaks r is not always a proxy for the proximity to failure: at d = 2.5 mm the block
+/// fails all at once from a state whose most loaded bond is near r = 0.7-0.8, so a resumed drive
+/// must be at v0 well below r_s. In bending the first break is the peak: the bonds at the crack
+/// tip stay above r_q until the beam has failed, and the drive runs as without 4. T_q = 0.01 s
+/// spans several periods of either specimen's lowest mode, so the waves a break sends out have
+/// passed before r is read for a resume.
+///
+/// The defaults (F = 20, T_r = 0.01 s, r_s = 0.99, m = 1.2, r_q = 0.6, T_q = 0.01 s) keep E_s
+/// and the strength within 1 % of the constant drive on the paper's bending beam and
+/// compression block at d = 20 to 2.5 mm (docs/model.md, "The adaptive drive"): T_r spans two
+/// periods of the beam's lowest bending mode (about 5 ms), so the ramps leave little ringing, and the tool is at v0 before the most loaded bond passes
 /// 0.99 of its strength. A faster top speed (F = 30) moved E_s by 2-3 %: the specimen has to
 /// pass the 20-60 % window of E_s at a speed it follows.
 #pragma once
@@ -67,6 +84,11 @@ struct drive_options {
     double ramp_time = 0.01;  ///< T_r, s: a change between v0 and F v0 takes this long (shorter ones less)
     double slow_at = 0.99;    ///< r_s: the utilisation at which the tool is back at the base speed, in (0, 1]
     double margin = 1.2;      ///< m: safety factor on the predicted rise of r during a slow-down, >= 1
+    /// r_q: after a break the drive speeds up again once r is below this and no bond broke for
+    /// `settle_time`, and is back at v0 before r reaches it again, in [0, slow_at); 0: at v0
+    /// from the first break on
+    double resume_below = 0.6;
+    double settle_time = 0.01; ///< T_q, s: the time without a new break before a resume, > 0
 
     /// Throws `floe::invalid_argument` naming the bad parameter.
     void validate() const {
@@ -82,6 +104,10 @@ struct drive_options {
         if (!std::isfinite(margin) || !(margin >= 1.0))
             throw invalid_argument("drive margin must be a finite number >= 1, got " +
                                    floe::detail::format_value(margin));
+        if (!std::isfinite(resume_below) || !(resume_below >= 0.0) || !(resume_below < slow_at))
+            throw invalid_argument("drive resume-below utilisation must lie in [0, slow-at), got " +
+                                   floe::detail::format_value(resume_below));
+        floe::detail::require_positive("drive settle time", settle_time);
     }
 };
 
@@ -97,13 +123,21 @@ struct drive_state {
     double mark_u[2] = {0.0, 0.0}, mark_r[2] = {0.0, 0.0}; ///< the older [0] and newer [1] slope marks
     double base_since = -1.0; ///< s since the start from which the drive stays at v0 (-1: not yet)
     double top_reached = 0.0; ///< the largest speed so far, m/s
-    double base_utilisation = 0.0; ///< r when the drive came back to v0 for good
-    std::uint8_t locked = 0;  ///< 1: at v0 until the end (slowed down, or a bond broke)
+    double base_utilisation = 0.0; ///< r when the drive first came back to v0
+    double origin_u = 0.0, origin_r = 0.0; ///< the travel and r the slope is measured from (the last resume)
+    double slope = 0.0;       ///< dr/du of the last slow-down plan, 1/m
+    double slope_floor = 0.0; ///< dr/du before the last break: the least slope assumed after a resume, 1/m
+    double last_break = -1.0; ///< s since the start of the last sample with a new break (-1: none)
+    std::uint64_t breaks = 0; ///< broken bonds at the last sample
+    std::uint64_t resumed_at = 0; ///< broken bonds at the last resume: one resume per new break or breaks
+    std::uint32_t resumes = 0; ///< times the drive sped up again after a break
+    std::uint8_t locked = 0;  ///< 1: held at v0 (slowed down, or a bond broke) until a resume
 
     template <class Archive>
     void serialize(Archive& ar) {
         ar(base)(from)(to)(start)(duration)(travelled)(utilisation)(mark_u[0])(mark_u[1])(mark_r[0])(mark_r[1])(
-            base_since)(top_reached)(locked);
+            base_since)(top_reached)(base_utilisation)(origin_u)(origin_r)(slope)(slope_floor)(last_break)(breaks)(
+            resumed_at)(resumes)(locked);
     }
 };
 
@@ -141,25 +175,41 @@ public:
         s_.top_reached = std::max(s_.top_reached, v);
     }
     [[nodiscard]] double travelled() const noexcept { return s_.travelled; }
-    /// Whether the drive is at the base speed for good.
+    /// Whether the drive is held at the base speed (until the end, or until a break settled).
     [[nodiscard]] bool locked() const noexcept { return s_.locked != 0; }
 
     /// A sample at time t since the start: the most loaded bond's utilisation r at the tool
-    /// travel `travelled()`, and whether any bond has broken. Plans the slow-down.
-    void observe(double t, double r, bool broken) {
+    /// travel `travelled()`, and the count of broken bonds. Plans the slow-down, and the resume
+    /// after a break.
+    void observe(double t, double r, std::uint64_t broken) {
         s_.utilisation = r;
         const double u = s_.travelled;
-        if (s_.locked != 0) return;
-        if (broken) { // at once: the fracture runs at the base speed
+        if (broken > s_.breaks) { // at once: a break runs at the base speed
+            s_.breaks = broken;
+            s_.last_break = t;
+            s_.slope_floor = s_.slope; // the plan's slope when the drive last ran faster than v0
             s_.from = s_.to = s_.base;
             s_.start = t;
             s_.duration = 0.0;
             lock(t);
             return;
         }
-        // the slope marks: the newer one moves up once the travel has grown by a fifth past it,
-        // so the older one lies between 20 % and 44 % of the travel back
-        if (u > 1.2 * s_.mark_u[1]) {
+        if (s_.locked != 0) {
+            // held at v0: until a break has settled (no new one for T_q) and left r below r_q
+            if (!(o_.resume_below > 0.0) || s_.breaks == s_.resumed_at || t - s_.last_break < o_.settle_time ||
+                !(r < o_.resume_below) || !(o_.max_factor > 1.0))
+                return;
+            s_.locked = 0;
+            ++s_.resumes;
+            s_.resumed_at = s_.breaks;
+            s_.origin_u = s_.mark_u[0] = s_.mark_u[1] = u;
+            s_.origin_r = s_.mark_r[0] = s_.mark_r[1] = r;
+            begin(t, o_.max_factor * s_.base);
+            return;
+        }
+        // the slope marks: the newer one moves up once the travel since the origin has grown by
+        // a fifth past it, so the older one lies between 20 % and 44 % of that travel back
+        if (u - s_.origin_u > 1.2 * (s_.mark_u[1] - s_.origin_u)) {
             s_.mark_u[0] = s_.mark_u[1];
             s_.mark_r[0] = s_.mark_r[1];
             s_.mark_u[1] = u;
@@ -171,9 +221,13 @@ public:
         }
         const double v = speed(t);
         const double slope = rise_per_travel(u, r);
+        s_.slope = slope;
         const double stop = slow_down_time(v);
         const double r_end = r + o_.margin * slope * 0.5 * (v + s_.base) * stop;
-        if (r_end >= o_.slow_at && s_.to != s_.base) {
+        // after a resume the tool is back at v0 by r_q: past the first breaks r is a proxy for
+        // the proximity to failure only below it (see the file comment)
+        const double back_by = s_.resumes > 0 ? o_.resume_below : o_.slow_at;
+        if (r_end >= back_by && s_.to != s_.base) {
             s_.from = v;
             s_.to = s_.base;
             s_.start = t;
@@ -182,10 +236,13 @@ public:
         }
     }
 
-    /// dr/du at travel u and utilisation r: the larger of the secant and the recent slope.
+    /// dr/du at travel u and utilisation r: the largest of the secant from the origin, the
+    /// recent slope and (after a resume) the slope before the last break.
     [[nodiscard]] double rise_per_travel(double u, double r) const noexcept {
-        double slope = u > 0.0 ? r / u : 0.0;
+        const double du = u - s_.origin_u;
+        double slope = du > 0.0 ? (r - s_.origin_r) / du : 0.0;
         if (u > s_.mark_u[0]) slope = std::max(slope, (r - s_.mark_r[0]) / (u - s_.mark_u[0]));
+        if (s_.resumes > 0) slope = std::max(slope, s_.slope_floor);
         return slope;
     }
     /// The duration of a slow-down from `v` to v0, s.

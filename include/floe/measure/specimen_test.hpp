@@ -240,7 +240,7 @@ test_outcome run_specimen_test(Sim& sim, const scene::specimen& spec, const test
         const double u = servo ? servo->travelled() : speed * (sim.time() - t0);
         if (broken > 0 && state.speed_at_first_break == 0.0)
             state.speed_at_first_break = servo ? servo->speed(sim.time() - t0) : speed;
-        if (servo) servo->observe(sim.time() - t0, max_bond_utilisation(sim), broken > 0);
+        if (servo) servo->observe(sim.time() - t0, max_bond_utilisation(sim), broken);
         else state.drive.travelled = u;
         state.curve.push_back({sim.time(), u, gauge.reading(p), load, broken});
         state.p_max = std::max(state.p_max, load);
