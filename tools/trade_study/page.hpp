@@ -235,7 +235,9 @@ inline std::string page(const options& o, const sweep& sw, runner& runs, const s
                      "pair's Hertz contact is skipped until its bond breaks."},
         {"drive", "The adaptive drive (`--drive adaptive`, its default parameters: up to 20 times the speed, "
                   "raised-cosine ramps of 0.01 s, back at the base speed before the most loaded bond reaches 0.99 "
-                  "of its strength, and from the first break on; measure/quasi_static_drive.hpp, "
+                  "of its strength and at each break, and fast again once a break has settled (no new break for "
+                  "0.01 s) with the most loaded bond below 0.6 of its strength, back at the base speed before it "
+                  "reaches 0.6 again; measure/quasi_static_drive.hpp, "
                   "[model.md](model.md)) against the constant drive at the base speed, at each particle size: the "
                   "errors and the speed-up (CPU time) of each adaptive row are against the constant row of its own "
                   "size. The drive is left out of the recommendation, which combines knobs at the base size."},

@@ -140,7 +140,7 @@ inline void print_help(const char* prog) {
                "  --out DIR      write DIR/trade-offs.md and DIR/trade-offs/ [docs]\n"
                "  --sizes LIST   particle sizes of the size knob, m, comma-separated [0.02,0.01,0.005,0.0025]\n"
                "  --drive-sizes LIST  sizes at which the adaptive drive runs beside the constant one [the --sizes]\n"
-               "  --drive-sizes-compression LIST  the same for compression alone [those of --drive-sizes not below --d]\n"
+               "  --drive-sizes-compression LIST  the same for compression alone [the --drive-sizes]\n"
                "  --d D          particle size of the base setting, m (for quick checks of the pipeline) [0.01]\n"
                "  --max-time T   simulated time limit at 0.002 m/s, s, scaled with 1/speed [5]\n"
                "  --scene S      bending, compression or both [both]\n"
@@ -159,9 +159,8 @@ struct options {
     bool quick = false;
     std::vector<double> sizes{0.02, 0.01, 0.005, 0.0025}; ///< of the size knob, largest first, with the base's
     std::vector<double> drive_sizes; ///< of the drive knob, largest first (empty: `sizes`)
-    /// The drive knob's in compression (empty: those of `drive_sizes` not below the base's): there
-    /// bonds start breaking early and the drive then runs at the base speed, so it gains little
-    /// (1.2-1.6 times fewer steps at 20 and 10 mm) for the hour the finer sizes would take.
+    /// The drive knob's in compression (empty: `drive_sizes`); the constant runs are the size
+    /// knob's, so the finer sizes add only the adaptive runs.
     std::vector<double> drive_sizes_compression;
     study_options study;
     double base_d = 0.01;
@@ -242,9 +241,7 @@ inline std::optional<options> parse_options(int argc, char** argv) {
         std::sort(o.sizes.begin(), o.sizes.end(), std::greater<>());
     }
     if (o.drive_sizes.empty()) o.drive_sizes = o.sizes;
-    if (o.drive_sizes_compression.empty())
-        for (double d : o.drive_sizes)
-            if (d >= o.base_d) o.drive_sizes_compression.push_back(d);
+    if (o.drive_sizes_compression.empty()) o.drive_sizes_compression = o.drive_sizes;
     return o;
 }
 
