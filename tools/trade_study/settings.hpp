@@ -149,7 +149,7 @@ inline void print_help(const char* prog) {
                "  --append FILE  append FILE (markdown) to the page as its last section(s); may be repeated\n"
                "  --help         this help\n"
                "Every run uses one thread, one after the other: --quick takes about 40 min, the full study about\n"
-               "two hours (d = 2.5 mm is some 70 min of it).\n",
+               "two hours (d = 2.5 mm is some 80 min of it).\n",
                prog);
 }
 
