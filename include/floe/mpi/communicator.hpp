@@ -94,6 +94,12 @@ public:
         detail::check(MPI_Bcast(&id, 1, MPI_UINT32_T, out.rank, comm_), "MPI_Bcast");
         return {out.value, id};
     }
+    /// The lowest rank where `x` holds, or -1 where it holds on none.
+    [[nodiscard]] int first_rank_where(bool x) const {
+        int in = x ? rank_ : size_, out = size_;
+        detail::check(MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_MIN, comm_), "MPI_Allreduce (min)");
+        return out < size_ ? out : -1;
+    }
     /// Whether `x` holds on any rank.
     [[nodiscard]] bool any(bool x) const {
         int in = x ? 1 : 0, out = 0;

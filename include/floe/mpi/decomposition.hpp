@@ -71,6 +71,8 @@ public:
         : comm_(comm), plan_(make_plan(comm, whole, margin)), local_(std::move(whole)) {
         local_.keep_particles(plan_.local);
         local_.set_threads(1);
+        guard_every_ = local_.guard(); // run collectively in the step's hook instead
+        local_.set_guard(0);
         const auto& p = local_.particles();
         for (const std::uint32_t i : plan_.owned)
             for (int c = 0; c < D; ++c) origin_.push_back(double(p.x(c)[i]));
@@ -98,22 +100,59 @@ public:
     }
 
     /// Advances `n` steps on every rank (collective: every rank calls it with the same n).
+    /// The step's guard (`simulation::set_guard` of the whole scene) runs over all ranks: when it
+    /// trips on one, every rank throws the same `floe::simulation_error`.
     void step(std::size_t n = 1) {
         local_.step_with(n, [this](store_type& p) {
             exchange(p);
             check_margin(p);
+            if (guard_every_ != 0 && (local_.step_count() + 1) % guard_every_ == 0) check();
         });
     }
+    /// The guard's test on every rank's particles (collective): throws the same
+    /// `floe::simulation_error` on every rank when it fails on any (the lowest such rank's).
+    void check() const {
+        std::string what;
+        std::uint64_t step = 0;
+        std::uint32_t who = 0;
+        try {
+            local_.check();
+        } catch (const simulation_error& e) {
+            what = e.what();
+            step = e.step();
+            who = e.particle();
+        }
+        const int root = comm_.first_rank_where(!what.empty());
+        if (root < 0) return;
+        std::vector<char> text(what.begin(), what.end());
+        std::uint64_t length = text.size();
+        detail::check(MPI_Bcast(&length, 1, MPI_UINT64_T, root, comm_.handle()), "MPI_Bcast (guard)");
+        text.resize(length);
+        detail::check(MPI_Bcast(text.data(), int(length), MPI_CHAR, root, comm_.handle()), "MPI_Bcast (guard)");
+        detail::check(MPI_Bcast(&step, 1, MPI_UINT64_T, root, comm_.handle()), "MPI_Bcast (guard)");
+        detail::check(MPI_Bcast(&who, 1, MPI_UINT32_T, root, comm_.handle()), "MPI_Bcast (guard)");
+        throw simulation_error(std::string(text.begin(), text.end()), step, who);
+    }
+    /// The communicator the parts are spread over.
+    [[nodiscard]] const communicator& comm() const noexcept { return comm_; }
+    /// Whether the particle at local index i is owned here.
+    [[nodiscard]] bool is_owned(std::size_t i) const noexcept { return plan_.is_owned[i] != 0; }
 
     /// Numbers `fn(local index, out)` writes for each owned particle (K of them), gathered from
     /// every rank and put in stable-id order: on every rank, `out[id * K + k]` for the ids below
     /// the whole scene's id count (collective).
     template <int K, class Fn>
     [[nodiscard]] std::vector<double> gather_by_id(Fn&& fn) const {
+        return gather_by_id<K>(fn, [](particle_id) { return true; });
+    }
+    /// The same for the owned particles whose id `wanted(id)` is true (the others stay 0).
+    template <int K, class Fn, class Wanted>
+    [[nodiscard]] std::vector<double> gather_by_id(Fn&& fn, Wanted&& wanted) const {
         const auto& p = local_.particles();
         std::vector<double> mine;
         mine.reserve(plan_.owned.size() * std::size_t(K + 1));
         for (const std::uint32_t i : plan_.owned) {
+            if (!wanted(p.ids()[i])) continue;
             std::array<double, std::size_t(K)> v{};
             fn(std::size_t(i), v);
             mine.push_back(double(p.ids()[i]));
@@ -320,6 +359,7 @@ private:
     plan plan_;
     sim_type local_;
     std::vector<double> origin_; // owned particles' positions at the set-up
+    std::size_t guard_every_ = 0;
     std::vector<std::vector<double>> send_buf_, recv_buf_;
 };
 

@@ -176,6 +176,14 @@ public:
         return index_of_[id];
     }
 
+    /// What `find` returns for an id not in the store.
+    static constexpr std::size_t npos = std::size_t(-1);
+    /// Index of the particle with stable id `id`, or `npos` where the store does not hold it
+    /// (never added, or dropped by `select`).
+    [[nodiscard]] std::size_t find(particle_id id) const noexcept {
+        return id < index_of_.size() && index_of_[id] != unknown ? std::size_t(index_of_[id]) : npos;
+    }
+
     // --- gathered views of one particle ------------------------------------------------
     [[nodiscard]] vector position(std::size_t i) const noexcept { return gather<D>(x_, i); }
     [[nodiscard]] vector velocity(std::size_t i) const noexcept { return gather<D>(v_, i); }
