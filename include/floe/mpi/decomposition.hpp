@@ -99,6 +99,17 @@ public:
         return n;
     }
 
+    /// Wall seconds this rank spent in the ghost exchange so far (packing, messages, waiting,
+    /// unpacking), and the exchanges done.
+    [[nodiscard]] double exchange_seconds() const noexcept { return exchange_seconds_; }
+    [[nodiscard]] std::uint64_t exchanges() const noexcept { return exchanges_; }
+    /// Messages this rank sends a step.
+    [[nodiscard]] std::size_t messages_per_step() const noexcept {
+        std::size_t n = 0;
+        for (const auto& q : plan_.send) n += !q.empty();
+        return n;
+    }
+
     /// Advances `n` steps on every rank (collective: every rank calls it with the same n).
     /// The step's guard (`simulation::set_guard` of the whole scene) runs over all ranks: when it
     /// trips on one, every rank throws the same `floe::simulation_error`.
@@ -275,6 +286,7 @@ private:
 
     /// The ghosts' state from their owners (see the file comment).
     void exchange(store_type& p) {
+        const double t0 = MPI_Wtime();
         const auto pack = [&](std::size_t i, double* out) {
             int k = 0;
             for (int c = 0; c < D; ++c) out[k++] = double(p.x(c)[i]);
@@ -312,26 +324,31 @@ private:
         for (std::size_t q = 0; q < plan_.recv.size(); ++q)
             for (std::size_t m = 0; m < plan_.recv[q].size(); ++m)
                 unpack(plan_.recv[q][m], recv_buf_[q].data() + m * std::size_t(ghost_width));
+        exchange_seconds_ += MPI_Wtime() - t0;
+        ++exchanges_;
     }
 
     /// Every rank stops with the same error when a particle anywhere moved more than half the
     /// margin from its place at the set-up.
     void check_margin(const store_type& p) const {
-        double worst = 0.0;
-        std::uint32_t who = 0;
-        for (std::size_t m = 0; m < plan_.owned.size(); ++m) {
+        const auto moved2 = [&](std::size_t m) {
             double d2 = 0.0;
             for (int c = 0; c < D; ++c) {
                 const double d = double(p.x(c)[plan_.owned[m]]) - origin_[m * std::size_t(D) + std::size_t(c)];
                 d2 += d * d;
             }
-            if (d2 > worst) {
-                worst = d2;
-                who = p.ids()[plan_.owned[m]];
-            }
-        }
+            return d2;
+        };
+        double worst = 0.0; // a loop without branches first: the common case finds nothing
+        for (std::size_t m = 0; m < plan_.owned.size(); ++m) worst = std::max(worst, moved2(m));
         const double limit = 0.5 * plan_.margin;
         if (!comm_.any(worst > limit * limit)) return;
+        std::uint32_t who = 0;
+        for (std::size_t m = 0; m < plan_.owned.size(); ++m)
+            if (moved2(m) == worst) {
+                who = p.ids()[plan_.owned[m]];
+                break;
+            }
         const auto [far, id] = comm_.max_at(std::sqrt(worst), who);
         throw invalid_argument("particle " + std::to_string(id) + " moved " + floe::detail::format_value(far) +
                                " m from where the decomposition placed it, more than half its margin of " +
@@ -360,6 +377,8 @@ private:
     sim_type local_;
     std::vector<double> origin_; // owned particles' positions at the set-up
     std::size_t guard_every_ = 0;
+    double exchange_seconds_ = 0.0;
+    std::uint64_t exchanges_ = 0;
     std::vector<std::vector<double>> send_buf_, recv_buf_;
 };
 

@@ -1,0 +1,140 @@
+// SPDX-License-Identifier: MIT
+/// @file
+/// Timing driver of the distributed step (mpi/decomposition.hpp), run under mpiexec: the paper's
+/// bending beam (double, Hertz, parallel bonds, velocity Verlet, the paper's time step, the tool
+/// at 0.02 m/s) cut into one part per rank, stepped `--warm` steps untimed and then `--batches`
+/// batches of `--steps` steps. Rank 0 prints one line of `key=value` pairs:
+///  - the median and fastest batch per step (each batch's time is the slowest rank's), and from
+///    the median the bond- and particle-steps per second of the whole scene;
+///  - the share of the step in the ghost exchange (the slowest rank's), the values and messages
+///    sent per step over all ranks, and the bytes;
+///  - the parts: the fewest and most owned particles, the most ghosts, and the imbalance, the
+///    most owned over the mean.
+///
+///   mpiexec -n N floe_mpi_step [--dim 2|3] [--d metres] [--margin metres] [--warm N] [--batches N] [--steps N]
+///
+/// Bad options: one error line on rank 0, exit code 2 on every rank.
+#include <floe/floe.hpp>
+#include <floe/mpi/decomposition.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct options {
+    int dim = 2;
+    double d = 0.005;
+    double margin = 0.005;
+    int warm = 100;
+    int batches = 10;
+    int steps = 50;
+};
+
+bool parse(int argc, char** argv, options& o, std::string& error) {
+    for (int k = 1; k < argc; ++k) {
+        const char* key = argv[k];
+        if (k + 1 >= argc) {
+            error = std::string("option ") + key + " needs a value";
+            return false;
+        }
+        const char* value = argv[++k];
+        char* end = nullptr;
+        const double v = std::strtod(value, &end);
+        if (end == value || *end != '\0' || !std::isfinite(v)) {
+            error = std::string("option ") + key + " needs a number, got '" + value + "'";
+            return false;
+        }
+        if (std::strcmp(key, "--dim") == 0) o.dim = int(v);
+        else if (std::strcmp(key, "--d") == 0) o.d = v;
+        else if (std::strcmp(key, "--margin") == 0) o.margin = v;
+        else if (std::strcmp(key, "--warm") == 0) o.warm = int(v);
+        else if (std::strcmp(key, "--batches") == 0) o.batches = int(v);
+        else if (std::strcmp(key, "--steps") == 0) o.steps = int(v);
+        else {
+            error = std::string("unknown option ") + key;
+            return false;
+        }
+    }
+    if (o.dim != 2 && o.dim != 3) error = "--dim must be 2 or 3";
+    else if (!(o.d > 0.0)) error = "--d must be positive";
+    else if (!(o.margin >= 0.0)) error = "--margin must be >= 0";
+    else if (o.warm < 0 || o.batches < 1 || o.steps < 1) error = "--warm must be >= 0, --batches and --steps >= 1";
+    else if (const double sites = (0.7 / o.d) * (0.07 / o.d) * (o.dim == 3 ? 0.07 / o.d : 1.0); sites > 2e7)
+        error = "--d " + std::to_string(o.d) + " makes a beam of about " + std::to_string(std::llround(sites)) +
+                " particles, more than this driver builds (2e7)";
+    return error.empty();
+}
+
+template <class Dim>
+int run(const floe::mpi::communicator& comm, Dim dim, const options& o) {
+    using model = floe::model<Dim, floe::contact::hertz, floe::bond::parallel_bond>;
+    floe::simulation<model> sim{dim, floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
+                                floe::bond::parallel_bond{{.youngs_modulus = 1e9, .tensile_strength = 1e6}}};
+    auto spec = floe::scene::paper_specimen(floe::scene::test_kind::bending, o.d);
+    spec.speed = 0.02;
+    spec.material = sim.add_material({920.0, 1e9, 0.3});
+    spec.tool_material = spec.material;
+    const auto sp = floe::scene::build_specimen(sim, spec);
+    const std::size_t bonds = floe::scene::bond_specimen(sim, sp);
+    sim.set_time_step(floe::scene::paper_time_step(sim));
+    const std::size_t n = sim.particles().size();
+    floe::mpi::distributed_simulation<model> ds(comm, std::move(sim), o.margin);
+    ds.step(std::size_t(o.warm));
+    const double exchange0 = ds.exchange_seconds();
+    std::vector<double> per_step;
+    double busy = 0.0;
+    for (int b = 0; b < o.batches; ++b) {
+        MPI_Barrier(comm.handle());
+        const double t0 = MPI_Wtime();
+        ds.step(std::size_t(o.steps));
+        double t = MPI_Wtime() - t0;
+        std::vector<double> lo{-t}, hi{t};
+        comm.min_max(lo, hi);
+        per_step.push_back(hi[0] / o.steps);
+        busy += hi[0];
+    }
+    std::vector<double> share{ds.exchange_seconds() - exchange0}, none{0.0};
+    comm.min_max(none, share);
+    std::sort(per_step.begin(), per_step.end());
+    const double median = per_step[per_step.size() / 2];
+    const std::uint64_t owned = ds.owned().size();
+    std::vector<double> counts{-double(owned), -double(ds.ghost_count())}, tops{double(owned), double(ds.ghost_count())};
+    comm.min_max(counts, tops);
+    const std::uint64_t values = comm.sum(ds.values_sent_per_step()), messages = comm.sum(ds.messages_per_step());
+    if (comm.rank() == 0)
+        std::printf("ranks=%d dim=%d d=%g particles=%zu bonds=%zu margin=%g median_us=%.3f min_us=%.3f "
+                    "bond_steps_per_s=%.6g particle_steps_per_s=%.6g exchange_share=%.4f values_per_step=%llu "
+                    "bytes_per_step=%llu messages_per_step=%llu owned_min=%.0f owned_max=%.0f ghosts_max=%.0f "
+                    "imbalance=%.4f\n",
+                    comm.size(), o.dim, o.d, n, bonds, o.margin, 1e6 * median, 1e6 * per_step.front(),
+                    double(bonds) / median, double(n) / median, share[0] / busy, (unsigned long long)values,
+                    (unsigned long long)(values * sizeof(double)), (unsigned long long)messages, -counts[0], tops[0],
+                    tops[1], tops[0] / (double(n) / comm.size()));
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    floe::mpi::environment env(argc, argv);
+    const floe::mpi::communicator comm;
+    options o;
+    std::string error;
+    if (!parse(argc, argv, o, error)) {
+        if (comm.rank() == 0) std::fprintf(stderr, "error: %s\n", error.c_str());
+        return 2;
+    }
+    try {
+        return o.dim == 2 ? run(comm, floe::disk2d<double>{0.07}, o) : run(comm, floe::sphere3d<double>{}, o);
+    } catch (const std::exception& e) { // the same on every rank (the decomposition's refusals are collective)
+        if (comm.rank() == 0) std::fprintf(stderr, "error: %s\n", e.what());
+        return 2;
+    }
+}
