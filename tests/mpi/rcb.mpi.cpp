@@ -3,6 +3,8 @@
 // holds (every size-th point, or a contiguous block, or all of them on one rank), every rank gets
 // the boxes and part weights of the serial partition of all the points, bit for bit, and each
 // point the serial part; bad input on one rank is refused on all of them.
+#include "../support/weighted_points.hpp"
+
 #include <floe/mpi/rcb.hpp>
 
 #include <doctest/doctest.h>
@@ -18,20 +20,13 @@
 
 namespace {
 
+/// Points with their index in the whole set.
 template <int D>
-struct points {
-    std::array<std::vector<double>, std::size_t(D)> x;
-    std::vector<std::uint64_t> w;
-    std::vector<std::size_t> index; // in the whole set
-
-    [[nodiscard]] std::array<std::span<const double>, std::size_t(D)> coords() const {
-        std::array<std::span<const double>, std::size_t(D)> s;
-        for (std::size_t c = 0; c < std::size_t(D); ++c) s[c] = x[c];
-        return s;
-    }
+struct points : floe_test::weighted_points<D> {
+    std::vector<std::size_t> index;
     void add(const points& all, std::size_t k) {
-        for (std::size_t c = 0; c < std::size_t(D); ++c) x[c].push_back(all.x[c][k]);
-        w.push_back(all.w[k]);
+        for (std::size_t c = 0; c < std::size_t(D); ++c) this->x[c].push_back(all.x[c][k]);
+        this->w.push_back(all.w[k]);
         index.push_back(k);
     }
 };

@@ -5,6 +5,8 @@
 /// and on a bonded lattice cut into strips as narrow as the reach; every bonded or touching pair
 /// across two parts finds its far particle among the ghosts, at corners too; the reach and the
 /// check of a bond that outgrows it.
+#include "../support/weighted_points.hpp"
+
 #include <floe/parallel/ghosts.hpp>
 #include <floe/scene/lattice.hpp>
 
@@ -22,22 +24,8 @@
 namespace {
 
 template <int D>
-struct points {
-    std::array<std::vector<double>, std::size_t(D)> x;
-    std::vector<std::uint64_t> w;
+using points = floe_test::weighted_points<D>;
 
-    [[nodiscard]] std::array<std::span<const double>, std::size_t(D)> coords() const {
-        std::array<std::span<const double>, std::size_t(D)> s;
-        for (std::size_t c = 0; c < std::size_t(D); ++c) s[c] = x[c];
-        return s;
-    }
-    [[nodiscard]] std::size_t size() const { return w.size(); }
-    [[nodiscard]] double dist(std::size_t a, std::size_t b) const {
-        double d2 = 0.0;
-        for (std::size_t c = 0; c < std::size_t(D); ++c) d2 += (x[c][a] - x[c][b]) * (x[c][a] - x[c][b]);
-        return std::sqrt(d2);
-    }
-};
 
 /// The ghosts of each part by brute force: the point of the box nearest to x (each coordinate
 /// clamped into [lo, hi]) within the reach.

@@ -3,6 +3,8 @@
 /// Recursive coordinate bisection (parallel/rcb.hpp): the cut search, the balance of the
 /// weights, boxes that tile the domain with every point in one, a result that does not depend
 /// on the points' order, lattice rows kept whole, and the refusals.
+#include "../support/weighted_points.hpp"
+
 #include <floe/parallel/rcb.hpp>
 #include <floe/scene/lattice.hpp>
 
@@ -23,22 +25,8 @@
 namespace {
 
 template <int D>
-struct points {
-    std::array<std::vector<double>, std::size_t(D)> x;
-    std::vector<std::uint64_t> w;
+using points = floe_test::weighted_points<D>;
 
-    [[nodiscard]] std::array<std::span<const double>, std::size_t(D)> coords() const {
-        std::array<std::span<const double>, std::size_t(D)> s;
-        for (std::size_t c = 0; c < std::size_t(D); ++c) s[c] = x[c];
-        return s;
-    }
-    [[nodiscard]] std::size_t size() const { return w.size(); }
-    [[nodiscard]] std::array<double, std::size_t(D)> at(std::size_t k) const {
-        std::array<double, std::size_t(D)> p;
-        for (std::size_t c = 0; c < std::size_t(D); ++c) p[c] = x[c][k];
-        return p;
-    }
-};
 
 /// n points uniform in [0, 1) x [0, 2) (x [0, 0.5)), weights 1 or in [1, max_w].
 template <int D>

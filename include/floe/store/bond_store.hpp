@@ -76,31 +76,13 @@ public:
     /// indices change.
     void renumber(std::span<const std::uint32_t> new_index, const std::array<signed char, std::size_t(NH)>& parity) {
         const std::size_t n = size();
-        for (std::size_t b = 0; b < n; ++b) {
-            std::uint32_t a = new_index[i_[b]], c = new_index[j_[b]];
-            if (a > c) {
-                std::swap(a, c);
-                for (std::size_t k = 0; k < std::size_t(NH); ++k)
-                    if (parity[k] < 0) h_[k][b] = -h_[k][b];
-            }
-            i_[b] = a;
-            j_[b] = c;
-        }
+        for (std::size_t b = 0; b < n; ++b) rename(b, new_index[i_[b]], new_index[j_[b]], parity);
         std::vector<std::uint32_t> order(n);
         for (std::size_t b = 0; b < n; ++b) order[b] = static_cast<std::uint32_t>(b);
         std::stable_sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
             return i_[x] != i_[y] ? i_[x] < i_[y] : j_[x] < j_[y];
         });
-        const auto apply = [&](auto& v) {
-            auto old = v;
-            for (std::size_t b = 0; b < n; ++b) v[b] = old[order[b]];
-        };
-        apply(i_);
-        apply(j_);
-        for (auto& v : c_) apply(v);
-        for (auto& v : h_) apply(v);
-        apply(alive_);
-        apply(slot_);
+        reorder(order);
     }
 
     /// After the particles were cut down to a part (`new_index[old]`, npos for a particle
@@ -112,27 +94,10 @@ public:
         std::vector<std::uint32_t> kept;
         for (std::size_t b = 0; b < size(); ++b)
             if (new_index[i_[b]] != npos && new_index[j_[b]] != npos) kept.push_back(static_cast<std::uint32_t>(b));
-        const auto apply = [&](auto& v) {
-            auto old = v;
-            v.resize(kept.size());
-            for (std::size_t m = 0; m < kept.size(); ++m) v[m] = old[kept[m]];
-        };
-        apply(i_);
-        apply(j_);
-        for (auto& v : c_) apply(v);
-        for (auto& v : h_) apply(v);
-        apply(alive_);
-        apply(slot_);
+        reorder(kept);
         intact_ = 0;
         for (std::size_t m = 0; m < kept.size(); ++m) {
-            std::uint32_t a = new_index[i_[m]], c = new_index[j_[m]];
-            if (a > c) {
-                std::swap(a, c);
-                for (std::size_t k = 0; k < std::size_t(NH); ++k)
-                    if (parity[k] < 0) h_[k][m] = -h_[k][m];
-            }
-            i_[m] = a;
-            j_[m] = c;
+            rename(m, new_index[i_[m]], new_index[j_[m]], parity);
             slot_[m] = npos;
             intact_ += alive_[m] != 0;
         }
@@ -160,6 +125,32 @@ public:
     }
 
 private:
+    /// Bond b's particles become a and c, first < second: a bond whose ends swap gets history
+    /// field k times parity[k].
+    void rename(std::size_t b, std::uint32_t a, std::uint32_t c, const std::array<signed char, std::size_t(NH)>& parity) {
+        if (a > c) {
+            std::swap(a, c);
+            for (std::size_t k = 0; k < std::size_t(NH); ++k)
+                if (parity[k] < 0) h_[k][b] = -h_[k][b];
+        }
+        i_[b] = a;
+        j_[b] = c;
+    }
+    /// The bonds order[0], order[1], ... (old indices) become bonds 0, 1, ...; the others go.
+    void reorder(const std::vector<std::uint32_t>& order) {
+        const auto apply = [&](auto& v) {
+            auto old = v;
+            v.resize(order.size());
+            for (std::size_t m = 0; m < order.size(); ++m) v[m] = old[order[m]];
+        };
+        apply(i_);
+        apply(j_);
+        for (auto& v : c_) apply(v);
+        for (auto& v : h_) apply(v);
+        apply(alive_);
+        apply(slot_);
+    }
+
     std::vector<std::uint32_t> i_, j_;
     std::array<std::vector<S>, std::size_t(NC)> c_;
     std::array<std::vector<S>, std::size_t(NH)> h_;
