@@ -362,22 +362,34 @@ TEST_SUITE("measure") {
     }
 }
 
+namespace {
+
+/// The test `c` with the constant drive and its copy `a` with the adaptive one, both to failure:
+/// E_s and the strength of `a` within `tolerance` of `c`'s; returns `a`'s outcome.
+template <class Test>
+floe::measure::test_outcome against_constant(Test& c, Test& a, double tolerance) {
+    floe::measure::test_options opt;
+    const auto base = floe::measure::run_specimen_test(c.sim, c.sp, opt, [](double, double) {});
+    opt.drive = adaptive();
+    auto fast = floe::measure::run_specimen_test(a.sim, a.sp, opt, [](double, double) {});
+    REQUIRE(base.failed);
+    REQUIRE(fast.failed);
+    MESSAGE("E_s " << fast.result.modulus / base.result.modulus - 1 << ", strength "
+                   << fast.result.strength / base.result.strength - 1 << ", steps " << c.sim.step_count() << " / "
+                   << a.sim.step_count());
+    CHECK(floe_test::rel_err(fast.result.modulus, base.result.modulus) < tolerance);
+    CHECK(floe_test::rel_err(fast.result.strength, base.result.strength) < tolerance);
+    return fast;
+}
+
+} // namespace
+
 TEST_SUITE("validation") {
     TEST_CASE("validation: the adaptive drive with platens resumes after the first breaks and gives E_s and sigma_c of the constant drive within 1 % at d = 20 mm") {
         // 1 %: the bending test's tolerance; measured -0.05 % (E_s) and -0.00 % (sigma_c), in 46 % of the steps
         constexpr double tolerance = 0.01;
         block c(0.02, v0), a(0.02, v0);
-        floe::measure::test_options opt;
-        const auto base = floe::measure::run_specimen_test(c.sim, c.sp, opt, [](double, double) {});
-        opt.drive = adaptive();
-        const auto fast = floe::measure::run_specimen_test(a.sim, a.sp, opt, [](double, double) {});
-        REQUIRE(base.failed);
-        REQUIRE(fast.failed);
-        MESSAGE("E_s " << fast.result.modulus / base.result.modulus - 1 << ", sigma_c "
-                       << fast.result.strength / base.result.strength - 1 << ", steps " << c.sim.step_count() << " / "
-                       << a.sim.step_count());
-        CHECK(floe_test::rel_err(fast.result.modulus, base.result.modulus) < tolerance);
-        CHECK(floe_test::rel_err(fast.result.strength, base.result.strength) < tolerance);
+        const auto fast = against_constant(c, a, tolerance);
         CHECK(fast.drive.resumes >= 1); // the first breaks come at a fraction of P_max: it sped up again
         CHECK(2 * a.sim.step_count() < c.sim.step_count());
     }
@@ -421,17 +433,7 @@ TEST_SUITE("validation") {
         // 1 %: the task's tolerance; measured +0.29 % (E_s) and +0.09 % (sigma_f)
         constexpr double tolerance = 0.01;
         beam c(0.01), a(0.01);
-        floe::measure::test_options opt;
-        const auto base = floe::measure::run_specimen_test(c.sim, c.sp, opt, [](double, double) {});
-        opt.drive = adaptive();
-        const auto fast = floe::measure::run_specimen_test(a.sim, a.sp, opt, [](double, double) {});
-        REQUIRE(base.failed);
-        REQUIRE(fast.failed);
-        MESSAGE("E_s " << fast.result.modulus / base.result.modulus - 1 << ", sigma_f "
-                       << fast.result.strength / base.result.strength - 1 << ", steps " << c.sim.step_count() << " / "
-                       << a.sim.step_count());
-        CHECK(floe_test::rel_err(fast.result.modulus, base.result.modulus) < tolerance);
-        CHECK(floe_test::rel_err(fast.result.strength, base.result.strength) < tolerance);
+        const auto fast = against_constant(c, a, tolerance);
         CHECK(fast.speed_at_first_break == doctest::Approx(v0).epsilon(1e-12));
         CHECK(a.sim.step_count() * 5 < c.sim.step_count()); // it is the point of the drive
     }
