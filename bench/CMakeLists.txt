@@ -51,6 +51,6 @@ if(FLOE_MPI)
               -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
     set_tests_properties(mpi.step_driver mpi.step_driver_bad_option PROPERTIES
       LABELS mpi TIMEOUT 120
-      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_mpi_yield_when_idle=1")
   endif()
 endif()

@@ -55,9 +55,11 @@ endif()
 # --- MPI tests (FLOE_MPI): one executable of the mpi/*.mpi.cpp cases, run by
 # mpiexec on 1 to 4 ranks, each rank count one ctest entry (label mpi). As
 # root, OpenMPI needs OMPI_ALLOW_RUN_AS_ROOT*; on a two-core machine 3 and 4
-# ranks need --oversubscribe (OpenMPI's flag, added only for OpenMPI). Each
-# entry has a timeout: a rank left waiting in a collective call fails the
-# test instead of hanging it.
+# ranks need --oversubscribe (OpenMPI's flag, added only for OpenMPI), and
+# waiting ranks must yield their core (OMPI_MCA_mpi_yield_when_idle=1): busy
+# polling ranks on shared cores took the 4-rank bending test from 3 s to 560 s.
+# Each entry has a timeout: a rank left waiting in a collective call fails
+# the test instead of hanging it.
 if(FLOE_MPI)
   file(GLOB floe_mpi_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.mpi.cpp")
   add_executable(floe_mpi_tests mpi/main.cpp ${floe_mpi_test_sources})
@@ -74,8 +76,8 @@ if(FLOE_MPI)
               "$<TARGET_FILE:floe_mpi_tests>" ${MPIEXEC_POSTFLAGS})
     set_tests_properties(mpi.np${ranks} PROPERTIES
       LABELS mpi
-      TIMEOUT 120
-      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_WAIT_POLICY=passive")
+      TIMEOUT 300
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_mpi_yield_when_idle=1;OMP_WAIT_POLICY=passive")
   endforeach()
 endif()
 

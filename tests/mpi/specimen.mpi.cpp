@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // A specimen test over the ranks (mpi/specimen.hpp) with measure::run_specimen_test unchanged:
-// the paper's three-point bending test at d = 10 mm (loaded at 0.02 m/s, ten times the paper's
-// speed, to keep the test short) gives on every rank count the load curve (time, tool travel,
+// the paper's three-point bending test at d = 20 mm (loaded at 0.02 m/s, ten times the paper's
+// speed, to keep the test short: on 4 ranks of 2 cores every rank also runs the one-process test) gives on every rank count the load curve (time, tool travel,
 // gauge, load, broken bonds) of one process bit for bit, and so the same P_max, strength, E_s
 // and first break; with the adaptive drive too.
 #include <floe/floe.hpp>
@@ -23,7 +23,7 @@ struct built {
 };
 
 built bending() {
-    auto spec = floe::scene::paper_specimen(floe::scene::test_kind::bending, 0.01);
+    auto spec = floe::scene::paper_specimen(floe::scene::test_kind::bending, 0.02);
     spec.speed = 0.02;
     sim_type sim{floe::disk2d<double>{spec.thickness}, floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
                  floe::bond::parallel_bond{{.youngs_modulus = 1e9, .tensile_strength = 1e6}}};
