@@ -86,6 +86,28 @@ drive_options adaptive() {
     return o;
 }
 
+/// Writes `first` (stopped, with its test state `st`) to a checkpoint at `path`, reads it into
+/// `resumed` and runs the test on to its end: the curve and the drive's travel must be those of
+/// `a`, the run that never stopped. Returns the resumed run's outcome.
+template <class Test>
+floe::measure::test_outcome resumed_matches(const floe::measure::test_outcome& a, Test& first,
+                                            const floe::measure::test_state& st, Test& resumed,
+                                            const floe::measure::test_options& opt, const std::filesystem::path& path) {
+    floe::io::save_checkpoint(path, first.sim, st);
+    floe::measure::test_state st2;
+    floe::io::load_checkpoint(path, resumed.sim, st2);
+    std::filesystem::remove(path);
+    auto b = floe::measure::run_specimen_test(resumed.sim, resumed.sp, opt, st2, [](double, double) {},
+                                              [](const auto&, const floe::measure::test_state&) { return true; });
+    REQUIRE(a.curve.size() == b.curve.size());
+    for (std::size_t k = 0; k < a.curve.size(); ++k) {
+        CHECK(a.curve[k].deflection == b.curve[k].deflection);
+        CHECK(a.curve[k].load == b.curve[k].load);
+    }
+    CHECK(a.drive.travelled == b.drive.travelled);
+    return b;
+}
+
 /// A specimen whose most loaded bond's utilisation grows as (u / u_1)^p with the travel u
 /// (u_1: the travel of the first break), driven with `o` and observed every `sample` seconds
 /// (the drive's speed integrated in steps of `step`). Returns the speed and the utilisation
@@ -332,20 +354,8 @@ TEST_SUITE("measure") {
         (void)floe::measure::run_specimen_test(first.sim, first.sp, opt, st, [](double, double) {}, stop_at);
         REQUIRE(st.drive.duration > 0.0);
         REQUIRE(st.curve.size() == 37);
-        floe::io::save_checkpoint(path, first.sim, st);
-
         beam resumed(0.02);
-        floe::measure::test_state st2;
-        floe::io::load_checkpoint(path, resumed.sim, st2);
-        std::filesystem::remove(path);
-        const auto b = floe::measure::run_specimen_test(resumed.sim, resumed.sp, opt, st2, [](double, double) {},
-                                                        [](const auto&, const floe::measure::test_state&) { return true; });
-        REQUIRE(a.curve.size() == b.curve.size());
-        for (std::size_t k = 0; k < a.curve.size(); ++k) {
-            CHECK(a.curve[k].deflection == b.curve[k].deflection);
-            CHECK(a.curve[k].load == b.curve[k].load);
-        }
-        CHECK(a.drive.travelled == b.drive.travelled);
+        (void)resumed_matches(a, first, st, resumed, opt, path);
     }
 
     TEST_CASE("adaptive drive: the top platen moves with the drive and its travel is the summed one") {
@@ -412,20 +422,8 @@ TEST_SUITE("validation") {
         (void)floe::measure::run_specimen_test(first.sim, first.sp, opt, st, [](double, double) {}, stop_at);
         REQUIRE(st.drive.resumes == 1);
         REQUIRE(st.drive.duration > 0.0);
-        floe::io::save_checkpoint(path, first.sim, st);
-
         block resumed(0.02, v0);
-        floe::measure::test_state st2;
-        floe::io::load_checkpoint(path, resumed.sim, st2);
-        std::filesystem::remove(path);
-        const auto b = floe::measure::run_specimen_test(resumed.sim, resumed.sp, opt, st2, [](double, double) {},
-                                                        [](const auto&, const floe::measure::test_state&) { return true; });
-        REQUIRE(a.curve.size() == b.curve.size());
-        for (std::size_t k = 0; k < a.curve.size(); ++k) {
-            CHECK(a.curve[k].deflection == b.curve[k].deflection);
-            CHECK(a.curve[k].load == b.curve[k].load);
-        }
-        CHECK(a.drive.travelled == b.drive.travelled);
+        const auto b = resumed_matches(a, first, st, resumed, opt, path);
         CHECK(a.drive.resumes == b.drive.resumes);
     }
 
