@@ -200,8 +200,9 @@ def kernel_section(bench):
             frows.append([dim_of(dim), f"{int(d) / 1000:g}", fmt_rate(get(row, "items_per_second")),
                           fmt_rate(get(fl, "items_per_second")), fmt_ratio(r)])
     out += ["", "Bond kernel, float over double (bonds per second, the same bonds in both: `bond_specimen`'s "
-            "touching tolerance follows the scalar's round-off). Both compute two bonds per SSE instruction, so "
-            "float gains only where memory limits; see docs/performance-notes.md:", "",
+            "touching tolerance follows the scalar's round-off). A float pack holds twice the lanes of a double "
+            "one, but the loops' gathers and scatters go lane by lane; see docs/performance-notes.md, \"Float "
+            "against double\":", "",
             table(["dim", "d (mm)", "double bonds/s", "float bonds/s", "float / double"], frows), ""]
     return "\n".join(out)
 
@@ -355,32 +356,83 @@ def load_fracture(directory):
     return out
 
 
+MISS_REASONS = {
+    "yardstick": "**2D beam against the yardstick**: the yardstick is the bond loop alone. The beam also runs the "
+                 "Hertz law on its touching pairs, which are about half its listed pairs (the bonded neighbours in "
+                 "compression by a few nanometres): 41 % of the step in the profile, while the same beam without "
+                 "contacts (`no_contact` above) is at or above the yardstick. Computing those pairs inside the bond "
+                 "loop was tried in two forms and measured no faster (docs/performance-notes.md, \"Wider lanes\"): "
+                 "what they cost is the law's chain of square roots and divisions, not the loop around it.",
+    "float": "**Float over double**: a float pack holds twice the lanes, which halves the laws' arithmetic, but the "
+             "step is bound by the work per item that goes lane by lane (the gathers of both particles' fields, the "
+             "scatter of each force and torque, the history writes, the break test), the same count in float "
+             "(docs/performance-notes.md, \"Float against double\").",
+    "threads": "**Two threads over one**: a barrier costs about 10 us on this virtual machine with the passive wait "
+               "policy (under 1 us on bare metal) and a step has two; the per-particle sum in the one-thread order, "
+               "the price of results that do not depend on the thread count, is about 12 % of the two-thread step; "
+               "and the machine's two cores are not equally fast (635 against 792 us a step pinned to each), which "
+               "caps the speed-up near 1.8 before any overhead (docs/performance-notes.md, \"Two threads\").",
+    "3d": "**3D beam**: a 3D bond carries three components of force, twisting and bending moment and the rotation "
+          "of both ends, about three times the arithmetic and the state of a 2D bond; the d = 5 mm beam's 35 MB of "
+          "bond state streams from memory every step, which wider lanes do not change "
+          "(docs/performance-notes.md, \"Wider lanes\").",
+    "yade": "**Against Yade**: the ratio is floe's rate over Yade's on the same beam; floe's side is limited by the "
+            "rows above (the contact law on the touching bonded pairs). 20 times Yade's rate here would need the "
+            "beam at about the bare bond loop's speed.",
+    "constant": "**Fracture at the constant drive**: the run at the paper's settings takes about two million steps "
+                "(dt = 3.9e-7 s, half the stable step of this beam); even at 85 M bond-steps/s on two threads that "
+                "is ten minutes. The target assumed about 500,000 steps of 1e-6 s, above this beam's stable step "
+                "(7.8e-7 s) (docs/performance-notes.md, \"Two threads\").",
+    "adaptive": "**Fracture with the adaptive drive**: its defaults keep every break at the drive's slow speed and "
+                "E_s and sigma_f within 1 % of the constant drive at every d; a shorter ramp "
+                "(`--drive-ramp 0.0075 --drive-margin 1.05`) cuts the d = 2.5 mm run by a third but lets the beam "
+                "break while the drive is still slowing down, so it is not the default (docs/model.md, \"Shortening "
+                "the slow phase in bending\").",
+}
+
+
+def misses_section(missed):
+    if not missed:
+        return ""
+    return "\n".join(["### Where a target is missed, and why", ""] +
+                      [f"- {MISS_REASONS[k]}" for k in MISS_REASONS if k in missed] + [""])
+
+
 def targets_section(keyed, limit, peers, fracture, fracture_asked, limit_cxx):
     rows = []
+    missed = set()
+
+    def mark(key, r, target, below=False):
+        if r is not None and (r >= target if below else r < target):
+            missed.add(key)
     sizes = ((2500, "2.5mm"), (5000, "5mm"))
     for d, label in sizes:
         one = get(keyed.get(("bending_step", "disk_d", "hertz", d, 1)), "bond_steps_per_s")
         lim = limit.get(label, (None, 0))[0]
         r = ratio(one, lim)
+        mark("yardstick", r, TARGET_OVER_LIMIT)
         rows.append([f"2D bonded beam, Hertz, d = {d / 1000:g} mm, double, 1 thread: bond-steps/s over the "
                      f"yardstick's ({fmt_rate(one)} / {fmt_rate(lim)})", f">= {TARGET_OVER_LIMIT:g}", fmt_ratio(r),
                      fmt_ratio(ratio(r, TARGET_OVER_LIMIT))])
     def beam_rate(scalar, d, threads):
         return get(keyed.get(("bending_step", scalar, "hertz", d, threads)), "bond_steps_per_s")
 
-    for what, num, den, target in (
-            ("mm: float over double, bond-steps/s", ("disk_f", 1), ("disk_d", 1), TARGET_FLOAT_OVER_DOUBLE),
-            ("mm, double: 2 threads over 1", ("disk_d", 2), ("disk_d", 1), TARGET_THREAD_SCALING)):
+    for key, what, num, den, target in (
+            ("float", "mm: float over double, bond-steps/s", ("disk_f", 1), ("disk_d", 1), TARGET_FLOAT_OVER_DOUBLE),
+            ("threads", "mm, double: 2 threads over 1", ("disk_d", 2), ("disk_d", 1), TARGET_THREAD_SCALING)):
         for d, _ in sizes:
             r = ratio(beam_rate(num[0], d, num[1]), beam_rate(den[0], d, den[1]))
+            mark(key, r, target)
             rows.append([f"same, d = {d / 1000:g} {what}", f">= {target:g}", fmt_ratio(r),
                          fmt_ratio(ratio(r, target))])
     for d in sorted({k[3] for k in keyed if k[:3] == ("bending_step", "sphere_d", "hertz")}, reverse=True):
         v = get(keyed.get(("bending_step", "sphere_d", "hertz", d, 1)), "bond_steps_per_s")
+        mark("3d", v, TARGET_3D_BOND_STEPS)
         rows.append([f"3D bonded beam, Hertz, d = {d / 1000:g} mm, double, 1 thread: bond-steps/s",
                      f">= {fmt_rate(TARGET_3D_BOND_STEPS)}", fmt_rate(v), fmt_ratio(ratio(v, TARGET_3D_BOND_STEPS))])
     if peers:
         for d in sorted(peers, reverse=True):
+            mark("yade", peers[d], TARGET_OVER_YADE)
             rows.append([f"floe over Yade, bending beam d = {d:g} mm, 1 thread each: bond-steps/s",
                          f">= {TARGET_OVER_YADE:g}", f"{peers[d]:.1f}", fmt_ratio(ratio(peers[d], TARGET_OVER_YADE))])
     else:
@@ -398,6 +450,7 @@ def targets_section(keyed, limit, peers, fracture, fracture_asked, limit_cxx):
             note = ""
             if rec["exit"] not in (0, None) or not j.get("failed", False):
                 note = f" (exit {rec['exit']}{', ' + j['end'] if 'end' in j else ''}: no fracture)"
+            mark(drive, rec["wall"], target, below=True)
             rows.append([what, f"< {target:g}", f"{rec['wall']:.1f}{note}", fmt_ratio(ratio(rec["wall"], target))])
     return "\n".join(["## Against the targets", "",
                       "Rates and ratios meet their target at 1.00 or more in the last column, wall times (`< T`) at "
@@ -407,7 +460,8 @@ def targets_section(keyed, limit, peers, fracture, fracture_asked, limit_cxx):
                       "d = 5 and 2.5 mm in rounds between the benchmarks, the best round of each. The wall times are "
                       "those of the whole `three_point_bending --d 0.0025 --threads 2 --json` process, set-up "
                       "included.", "",
-                      table(["quantity", "target", "measured", "measured / target"], rows), ""])
+                      table(["quantity", "target", "measured", "measured / target"], rows), "",
+                      misses_section(missed)])
 
 
 def earlier_targets_section(keyed, bench):
