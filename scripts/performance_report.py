@@ -360,7 +360,7 @@ MISS_REASONS = {
     "yardstick": "**2D beam against the yardstick**: the yardstick is the bond loop alone. The beam also runs the "
                  "Hertz law on its touching pairs, which are about half its listed pairs (the bonded neighbours in "
                  "compression by a few nanometres): 41 % of the step in the profile, while the same beam without "
-                 "contacts (`no_contact` above) is at or above the yardstick. Computing those pairs inside the bond "
+                 "contacts (the `no_contact` rows below) runs at about the yardstick's rate. Computing those pairs inside the bond "
                  "loop was tried in two forms and measured no faster (docs/performance-notes.md, \"Wider lanes\"): "
                  "what they cost is the law's chain of square roots and divisions, not the loop around it.",
     "float": "**Float over double**: a float pack holds twice the lanes, which halves the laws' arithmetic, but the "
