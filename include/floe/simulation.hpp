@@ -229,6 +229,43 @@ public:
         }
     }
 
+    /// The contacts' springs now, keyed by the stable ids of each pair (empty without a contact
+    /// history): what `replace_part` takes back.
+    [[nodiscard]] sim::spring_carry<scalar, history_size> contact_springs() const {
+        sim::spring_carry<scalar, history_size> springs;
+        if constexpr (has_contacts) springs.take(store_.ids(), contacts_.list, contacts_.history, store_.size());
+        return springs;
+    }
+    /// Replaces the particles by `particles` (in increasing stable id, as the whole scene holds
+    /// them), the bonds by `bonds` (indices into `particles`, in the whole scene's bond order),
+    /// the contacts' springs by `springs` (for the pairs the new list holds) and the break log by
+    /// `breaks`; the time, the laws and the settings stay. How a rank takes its new part of a
+    /// scene when particles move between ranks (mpi/decomposition.hpp). Throws
+    /// `floe::invalid_argument` for a bond whose particles are out of range or not increasing.
+    /// Not with fields or the energy ledger (their per-particle state does not move yet).
+    void replace_part(store_type particles, bond_store_type bonds, const sim::spring_carry<scalar, history_size>& springs,
+                      std::vector<bond::break_record> breaks)
+        requires(!tracks_energy && !has_fields)
+    {
+        for (std::size_t b = 0; b < bonds.size(); ++b)
+            if (!(bonds.first()[b] < bonds.second()[b] && bonds.second()[b] < particles.size()))
+                throw invalid_argument("replace_part: bond " + std::to_string(b) +
+                                       " has particles out of range or not in increasing order");
+        store_ = std::move(particles);
+        if constexpr (has_bonds) {
+            bonds_.store = std::move(bonds);
+            bonds_.breaks = std::move(breaks);
+        }
+        scheduler_.forget_orders();
+        contacts_.list.invalidate();
+        if constexpr (has_contacts) {
+            if (!store_.empty()) {
+                prepare_neighbors();
+                springs.give(store_.ids(), contacts_.list, contacts_.history, store_.size());
+            }
+        }
+    }
+
     // --- threads (sim/thread_scheduler.hpp) --------------------------------------------
     /// Threads for the step (default 1; 0: as many as the scene gains from, see
     /// `auto_work_per_thread`). Results do not depend on the count. Throws

@@ -2,80 +2,28 @@
 // The distributed step (mpi/decomposition.hpp) gives the bits of one process: the paper's 2D
 // bending beam at d = 10 mm, loaded fast so that it breaks, stepped whole on every rank and cut into one part
 // per rank, has the same positions, velocities, spins, forces and torques of every particle and
-// the same break log after every round of steps, on any rank count. Refusals (a stepped scene,
+// the same break log after every round of steps, on any rank count. Refusals (a scene out of stable-id order,
 // more ranks than the scene can be cut into, a particle that outruns the margin) reach every rank.
-#include <floe/floe.hpp>
-#include <floe/mpi/decomposition.hpp>
+#include "beam_state.hpp"
 
 #include <doctest/doctest.h>
 
 #include <cstddef>
-#include <cstring>
 #include <vector>
 
-namespace {
-
-using model = floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::parallel_bond>;
-using sim_type = floe::simulation<model>;
-
-sim_type beam(double d) {
-    sim_type sim{floe::disk2d<double>{0.07}, floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
-                 floe::bond::parallel_bond{{.youngs_modulus = 1e9, .tensile_strength = 1e6}}};
-    floe::scene::specimen_spec spec;
-    spec.d = d;
-    spec.speed = 2.0; // fast, so bonds break within a short run
-    spec.material = sim.add_material({920.0, 1e9, 0.3});
-    spec.tool_material = spec.material;
-    const auto sp = floe::scene::build_specimen(sim, spec);
-    floe::scene::bond_specimen(sim, sp);
-    sim.set_time_step(0.5 * sim.critical_time_step());
-    return sim;
-}
-
-/// Position, velocity, force, spin and torque of every particle, by stable id.
-constexpr int state_width = 8;
-std::vector<double> serial_state(const sim_type& s) {
-    const auto& p = s.particles();
-    std::vector<double> out(p.size() * state_width);
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        double* o = out.data() + std::size_t(p.ids()[i]) * state_width;
-        for (int c = 0; c < 2; ++c) {
-            o[c] = p.x(c)[i];
-            o[2 + c] = p.v(c)[i];
-            o[4 + c] = p.f(c)[i];
-        }
-        o[6] = p.omega(0)[i];
-        o[7] = p.torque(0)[i];
-    }
-    return out;
-}
-std::vector<double> distributed_state(const floe::mpi::distributed_simulation<model>& ds) {
-    const auto& p = ds.local().particles();
-    return ds.gather_by_id<state_width>([&](std::size_t i, auto& o) {
-        for (int c = 0; c < 2; ++c) {
-            o[std::size_t(c)] = p.x(c)[i];
-            o[std::size_t(2 + c)] = p.v(c)[i];
-            o[std::size_t(4 + c)] = p.f(c)[i];
-        }
-        o[6] = p.omega(0)[i];
-        o[7] = p.torque(0)[i];
-    });
-}
-
-std::size_t differing_bits(const std::vector<double>& a, const std::vector<double>& b) {
-    if (a.size() != b.size()) return a.size() + b.size();
-    std::size_t n = 0;
-    for (std::size_t k = 0; k < a.size(); ++k) n += std::memcmp(&a[k], &b[k], sizeof(double)) != 0;
-    return n;
-}
-
-} // namespace
+using floe_mpi_test::beam;
+using floe_mpi_test::differing_bits;
+using floe_mpi_test::distributed_state;
+using floe_mpi_test::model;
+using floe_mpi_test::serial_state;
+using floe_mpi_test::sim_type;
 
 TEST_CASE("mpi decomposition: the 2D bending beam to fracture has the bits of one process on every rank count") {
     const floe::mpi::communicator comm;
     // d = 10 mm, 559 particles; 3000 steps break 28 bonds and move no particle more than 12 mm
     sim_type whole = beam(0.01);
     floe::mpi::distributed_simulation<model> ds(comm, beam(0.01), 0.04);
+    ds.set_migration(false); // the static cut: the margin covers the run
     const std::size_t n = whole.particles().size();
     INFO("rank " << comm.rank() << " of " << comm.size() << ": " << ds.owned().size() << " owned, " << ds.ghost_count()
                  << " ghosts of " << n);
@@ -100,10 +48,10 @@ TEST_CASE("mpi decomposition: the 2D bending beam to fracture has the bits of on
 
 TEST_CASE("mpi decomposition: refusals reach every rank") {
     const floe::mpi::communicator comm;
-    sim_type stepped = beam(0.02);
-    stepped.step(1);
-    CHECK_THROWS_WITH_AS(floe::mpi::distributed_simulation<model>(comm, std::move(stepped), 0.1),
-                         doctest::Contains("before its first step"), floe::invalid_argument);
+    sim_type sorted = beam(0.02);
+    sorted.sort_particles();
+    CHECK_THROWS_WITH_AS(floe::mpi::distributed_simulation<model>(comm, std::move(sorted), 0.1),
+                         doctest::Contains("increasing stable id"), floe::invalid_argument);
     CHECK_THROWS_WITH_AS(floe::mpi::distributed_simulation<model>(comm, beam(0.02), -1.0),
                          doctest::Contains("margin"), floe::invalid_argument);
     if (comm.size() > 1) { // two particles cannot be cut into more than two parts
@@ -121,7 +69,11 @@ TEST_CASE("mpi decomposition: refusals reach every rank") {
                                  floe::invalid_argument);
         }
     }
-    // a margin the loading outruns: every rank stops with the same error
+    // a margin the loading outruns: every rank stops with the same error, without cuts and with
+    // them (the pin moves more than half of 1e-6 m in one step)
     floe::mpi::distributed_simulation<model> tight(comm, beam(0.02), 1e-6);
-    CHECK_THROWS_WITH_AS(tight.step(3000), doctest::Contains("more than half its margin"), floe::invalid_argument);
+    tight.set_migration(false);
+    CHECK_THROWS_WITH_AS(tight.step(3000), doctest::Contains("are not cut again"), floe::invalid_argument);
+    floe::mpi::distributed_simulation<model> tiny(comm, beam(0.02), 1e-6);
+    CHECK_THROWS_WITH_AS(tiny.step(3000), doctest::Contains("within one step"), floe::invalid_argument);
 }

@@ -82,6 +82,19 @@ public:
         detail::check(MPI_Allreduce(a.data(), lo.data(), int(lo.size()), MPI_DOUBLE, MPI_MIN, comm_), "MPI_Allreduce (min)");
         detail::check(MPI_Allreduce(b.data(), hi.data(), int(hi.size()), MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce (max)");
     }
+    /// The largest `x` over all ranks (exact).
+    [[nodiscard]] double max(double x) const {
+        double out = 0.0;
+        detail::check(MPI_Allreduce(&x, &out, 1, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce (max)");
+        return out;
+    }
+    /// Rank `root`'s `text` on every rank.
+    void broadcast(std::string& text, int root) const {
+        std::uint64_t length = text.size();
+        detail::check(MPI_Bcast(&length, 1, MPI_UINT64_T, root, comm_), "MPI_Bcast (length)");
+        text.resize(length);
+        detail::check(MPI_Bcast(text.data(), int(length), MPI_CHAR, root, comm_), "MPI_Bcast (text)");
+    }
     /// The largest `x` over all ranks and the `who` of the rank that has it (the lowest rank of
     /// equal ones).
     [[nodiscard]] std::pair<double, std::uint32_t> max_at(double x, std::uint32_t who) const {

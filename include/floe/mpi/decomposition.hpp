@@ -4,8 +4,8 @@
 /// part of a scene, stepped so that every rank count gives the bits of one process (the reasons:
 /// docs/parallel.md).
 ///
-/// Set-up. Every rank builds the whole scene the same way and hands it over before its first
-/// step. The scene is cut into one box per rank by recursive bisection (parallel/rcb.hpp), each
+/// Set-up. Every rank builds the whole scene the same way (or reads it from one checkpoint) and
+/// hands it over. The scene is cut into one box per rank by recursive bisection (parallel/rcb.hpp), each
 /// particle weighted 1 + its bonds; a rank owns the particles whose centres its box holds, and
 /// keeps besides them its ghosts: the other ranks' particles within
 ///
@@ -24,15 +24,28 @@
 /// owner each step. Bonds across two ranks are computed by both from the same inputs, so both
 /// see a break at the same step.
 ///
-/// Static: the parts are cut once. That holds while no particle has moved more than half the
-/// margin from where it was at the set-up (then every partner an owned particle can have is
-/// within the reach); each step checks it over all ranks and stops every rank with one error
-/// when it fails. Moving particles between ranks (migration) is not done yet, so the margin must
-/// cover the run: a lab test's specimen moves a few millimetres before it fails.
+/// Migration. The parts are cut again from the particles' current places (`redistribute`)
+/// whenever a particle anywhere has moved a quarter of the margin since the last cut, and on
+/// request (`rebalance`) or when the parts' weights drift apart (`set_rebalance`). Each particle
+/// then moves from its old owner to its new one and to the ranks that keep it as a ghost, with
+/// its whole state (its row of the particle store); each intact bond goes from the owner of its
+/// first particle to every rank that keeps both its particles, with its constants and history;
+/// each contact spring from the owner of its pair's lower-id particle; a broken bond stays with
+/// the owner of its first particle as a record (it exerts nothing, and is kept for the bond count
+/// and the checkpoints). Every rank then holds its new part in increasing stable id and its bonds
+/// in the whole scene's bond order, so the step's bits do not change: any schedule of cuts gives
+/// the bits of one process. A particle that moves half the margin between two cuts (in one step,
+/// for a tiny margin) stops every rank with one error.
+///
+/// Checkpoints (`save_checkpoint`, `load_distributed`): the whole scene gathered to rank 0 and
+/// written as one process writes it (io/checkpoint.hpp), so a file written on any rank count
+/// resumes on any other, or in one process.
 #pragma once
 
 #include <floe/core/error.hpp>
+#include <floe/io/checkpoint.hpp>
 #include <floe/mpi/communicator.hpp>
+#include <floe/mpi/rcb.hpp>
 #include <floe/parallel/ghosts.hpp>
 #include <floe/parallel/rcb.hpp>
 #include <floe/simulation.hpp>
@@ -42,6 +55,10 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+#include <numeric>
 #include <span>
 #include <string>
 #include <utility>
@@ -56,30 +73,39 @@ public:
     using dimension = typename sim_type::dimension;
     using scalar = typename sim_type::scalar;
     using store_type = typename sim_type::store_type;
+    using bond_store_type = typename sim_type::bond_store_type;
+    using springs_type = decltype(std::declval<const sim_type&>().contact_springs());
     static constexpr int D = dimension::dim;
     static constexpr int R = dimension::rot_dim;
     static constexpr int Q = dimension::orient_dim;
     /// Numbers a ghost receives each step: position, velocity, spin, orientation.
     static constexpr int ghost_width = 2 * D + R + Q;
 
-    /// Cuts `whole` (the same scene on every rank of `comm`, not stepped yet) into one part per
-    /// rank and keeps this rank's (see the file comment); `margin`, m: how far a particle may
-    /// move before the parts no longer hold its pairs. Throws `floe::invalid_argument` on every
-    /// rank for a stepped or empty scene, a bad margin, or more ranks than the scene has room
-    /// for (a part without a particle).
+    /// Cuts `whole` (the same scene on every rank of `comm`, as built or as read from a
+    /// checkpoint, its particles in increasing stable id) into one part per rank and keeps this
+    /// rank's (see the file comment); `margin`, m: how far a particle may move between two cuts.
+    /// Throws `floe::invalid_argument` on every rank for an empty scene, one whose particles are
+    /// not in stable-id order, a bad margin, or more ranks than the scene has room for (a part
+    /// without a particle).
     distributed_simulation(const communicator& comm, sim_type whole, double margin)
-        : comm_(comm), plan_(make_plan(comm, whole, margin)), local_(std::move(whole)) {
+        : comm_(comm), local_(std::move(whole)) {
+        local_.set_skin(local_.skin()); // every part lists its pairs with the whole scene's skin
+        plan_ = make_plan(comm_, local_, margin);
+        const auto& p = local_.particles();
+        std::vector<std::uint8_t> kept(p.size(), 0), owned(p.size(), 0);
+        for (const std::uint32_t i : plan_.local) kept[i] = 1;
+        for (const std::uint32_t m : plan_.owned) owned[plan_.local[m]] = 1;
+        const auto& bs = local_.bonds();
+        for (std::size_t b = 0; b < bs.size(); ++b) // the bonds keep_particles keeps, and their places
+            if (kept[bs.first()[b]] != 0 && kept[bs.second()[b]] != 0) bond_key_.push_back(b);
+        for (const auto& r : local_.breaks()) // each earlier break logged by one rank
+            if (owned[p.index_of(r.first)] != 0) logged_.push_back(r);
         local_.keep_particles(plan_.local);
+        breaks_seen_ = local_.breaks().size();
         local_.set_threads(1);
         guard_every_ = local_.guard(); // run collectively in the step's hook instead
         local_.set_guard(0);
-        const auto& p = local_.particles();
-        for (const std::uint32_t i : plan_.owned)
-            for (int c = 0; c < D; ++c) origin_.push_back(double(p.x(c)[i]));
-        for (std::size_t q = 0; q < plan_.send.size(); ++q) {
-            send_buf_.emplace_back(plan_.send[q].size() * std::size_t(ghost_width));
-            recv_buf_.emplace_back(plan_.recv[q].size() * std::size_t(ghost_width));
-        }
+        restart_plan();
     }
 
     /// This rank's simulation: its owned particles and its ghosts.
@@ -87,12 +113,13 @@ public:
     [[nodiscard]] const sim_type& local() const noexcept { return local_; }
     /// Local indices of the particles this rank owns, increasing.
     [[nodiscard]] std::span<const std::uint32_t> owned() const noexcept { return plan_.owned; }
-    /// This rank's box.
-    [[nodiscard]] const parallel::box<D>& box() const noexcept { return plan_.box; }
+    /// This rank's box, and every rank's.
+    [[nodiscard]] const parallel::box<D>& box() const noexcept { return plan_.boxes[std::size_t(comm_.rank())]; }
+    [[nodiscard]] const std::vector<parallel::box<D>>& boxes() const noexcept { return plan_.boxes; }
     /// The reach of the ghosts, m (margin included).
     [[nodiscard]] double reach() const noexcept { return plan_.reach; }
     /// Ghosts this rank keeps, and the numbers it sends and receives each step.
-    [[nodiscard]] std::size_t ghost_count() const noexcept { return plan_.local.size() - plan_.owned.size(); }
+    [[nodiscard]] std::size_t ghost_count() const noexcept { return local_.particles().size() - plan_.owned.size(); }
     [[nodiscard]] std::size_t values_sent_per_step() const noexcept {
         std::size_t n = 0;
         for (const auto& s : plan_.send) n += s.size() * std::size_t(ghost_width);
@@ -109,16 +136,41 @@ public:
         for (const auto& q : plan_.send) n += !q.empty();
         return n;
     }
+    /// Cuts made after the set-up (`redistribute`), the wall seconds this rank spent in them, and
+    /// the bytes it sent in them.
+    [[nodiscard]] std::uint64_t redistributions() const noexcept { return redistributions_; }
+    [[nodiscard]] double redistribute_seconds() const noexcept { return redistribute_seconds_; }
+    [[nodiscard]] std::uint64_t redistribute_bytes() const noexcept { return redistribute_bytes_; }
+
+    /// Whether the parts are cut again when a particle has moved a quarter of the margin (the
+    /// default); off, such a run stops at half the margin with an error, as a static cut must.
+    void set_migration(bool on) noexcept { migrate_ = on; }
+    /// Cuts the parts again every `every` steps at which the heaviest part's weight (1 + its
+    /// bonds, per particle) exceeds `limit` times the mean (limit 0: never, the default).
+    /// Throws `floe::invalid_argument` for a limit that is not 0 or >= 1, or every = 0.
+    void set_rebalance(double limit, std::size_t every = 1000) {
+        if (!(limit == 0.0 || limit >= 1.0) || !std::isfinite(limit))
+            throw invalid_argument("rebalance limit must be 0 (off) or a finite number >= 1, got " +
+                                   floe::detail::format_value(limit));
+        if (every == 0) throw invalid_argument("rebalance interval must be at least 1 step");
+        rebalance_limit_ = limit;
+        rebalance_every_ = every;
+    }
 
     /// Advances `n` steps on every rank (collective: every rank calls it with the same n).
     /// The step's guard (`simulation::set_guard` of the whole scene) runs over all ranks: when it
     /// trips on one, every rank throws the same `floe::simulation_error`.
     void step(std::size_t n = 1) {
-        local_.step_with(n, [this](store_type& p) {
+        const auto between = [this](store_type& p) {
             exchange(p);
             check_margin(p);
             if (guard_every_ != 0 && (local_.step_count() + 1) % guard_every_ == 0) check();
-        });
+        };
+        for (; n > 0; --n) { // one at a time: a cut comes between two steps
+            local_.step_with(1, between);
+            if (due_ || (rebalance_limit_ != 0.0 && local_.step_count() % rebalance_every_ == 0 && imbalanced()))
+                redistribute();
+        }
     }
     /// The guard's test on every rank's particles (collective): throws the same
     /// `floe::simulation_error` on every rank when it fails on any (the lowest such rank's).
@@ -135,19 +187,98 @@ public:
         }
         const int root = comm_.first_rank_where(!what.empty());
         if (root < 0) return;
-        std::vector<char> text(what.begin(), what.end());
-        std::uint64_t length = text.size();
-        detail::check(MPI_Bcast(&length, 1, MPI_UINT64_T, root, comm_.handle()), "MPI_Bcast (guard)");
-        text.resize(length);
-        detail::check(MPI_Bcast(text.data(), int(length), MPI_CHAR, root, comm_.handle()), "MPI_Bcast (guard)");
+        comm_.broadcast(what, root);
         detail::check(MPI_Bcast(&step, 1, MPI_UINT64_T, root, comm_.handle()), "MPI_Bcast (guard)");
         detail::check(MPI_Bcast(&who, 1, MPI_UINT32_T, root, comm_.handle()), "MPI_Bcast (guard)");
-        throw simulation_error(std::string(text.begin(), text.end()), step, who);
+        throw simulation_error(what, step, who);
     }
     /// The communicator the parts are spread over.
     [[nodiscard]] const communicator& comm() const noexcept { return comm_; }
     /// Whether the particle at local index i is owned here.
     [[nodiscard]] bool is_owned(std::size_t i) const noexcept { return plan_.is_owned[i] != 0; }
+
+    /// Cuts the parts again now (collective; see `redistribute`).
+    void rebalance() { redistribute(); }
+    /// Cuts the parts again from the particles' current places and weights and moves each
+    /// particle, bond and contact spring to the ranks that need them (collective; the file
+    /// comment). The step's bits do not change.
+    void redistribute() {
+        const double t0 = MPI_Wtime();
+        const auto& p = local_.particles();
+        const auto& bs = local_.bonds();
+        const int ranks = comm_.size();
+        const std::size_t no = plan_.owned.size(), nl = p.size();
+        // the new cut, from the owned particles and their weights
+        std::array<std::vector<double>, std::size_t(D)> x;
+        std::array<std::span<const double>, std::size_t(D)> xs;
+        for (int c = 0; c < D; ++c) {
+            auto& xc = x[std::size_t(c)];
+            for (const std::uint32_t i : plan_.owned) xc.push_back(double(p.x(c)[i]));
+            xs[std::size_t(c)] = xc;
+        }
+        std::vector<std::uint32_t> slot(nl, none);
+        for (std::size_t m = 0; m < no; ++m) slot[plan_.owned[m]] = std::uint32_t(m);
+        const std::vector<std::uint64_t> w = owned_weights(slot);
+        double longest = 0.0;
+        for (std::size_t b = 0; b < bs.size(); ++b)
+            if (bs.alive()[b] != 0 && slot[bs.first()[b]] != none)
+                longest = std::max(longest, distance(p, bs.first()[b], bs.second()[b]));
+        longest = comm_.max(longest);
+        const double r_max = comm_.max(double(p.max_radius()));
+        const auto part = rcb_partition<D>(comm_, xs, w, ranks);
+        require_weights(part, comm_.sum(no));
+        const double reach = parallel::ghost_reach(r_max, double(local_.skin()), longest) + plan_.margin;
+        // which ranks need each local particle (owned and ghosts: a bond's or pair's far end)
+        std::vector<std::uint8_t> need(nl * std::size_t(ranks));
+        for (std::size_t i = 0; i < nl; ++i) {
+            const auto xi = position(p, i);
+            for (int q = 0; q < ranks; ++q)
+                need[i * std::size_t(ranks) + std::size_t(q)] = part.boxes[std::size_t(q)].distance(xi) <= reach;
+        }
+        const auto needs = [&](std::size_t i, int q) { return need[i * std::size_t(ranks) + std::size_t(q)] != 0; };
+        std::vector<piece> out;
+        for (int q = 0; q < ranks; ++q) out.emplace_back(empty_store());
+        std::vector<std::vector<std::uint32_t>> rows(static_cast<std::size_t>(ranks));
+        for (std::size_t m = 0; m < no; ++m)
+            for (int q = 0; q < ranks; ++q)
+                if (needs(plan_.owned[m], q)) {
+                    rows[std::size_t(q)].push_back(plan_.owned[m]);
+                    out[std::size_t(q)].owner.push_back(part.part[m]);
+                }
+        for (int q = 0; q < ranks; ++q) out[std::size_t(q)].particles.append(p, rows[std::size_t(q)]);
+        // the bonds this rank answers for (first particle owned): intact ones to every rank that
+        // keeps both particles, broken ones (and the records) to the new owner of the first
+        for (std::size_t b = 0; b < bs.size(); ++b) {
+            const std::uint32_t i = bs.first()[b], j = bs.second()[b];
+            if (slot[i] == none) continue;
+            for (int q = 0; q < ranks; ++q)
+                if (bs.alive()[b] != 0 ? needs(i, q) && needs(j, q) : q == part.part[slot[i]])
+                    out[std::size_t(q)].bonds.push(bs, b, bond_key_[b], p.ids()[i], p.ids()[j]);
+        }
+        for (std::size_t k = 0; k < detached_.size(); ++k)
+            out[std::size_t(part.part[slot[p.index_of(detached_.a[k])]])].bonds.push(detached_, k);
+        // the springs of the pairs whose lower-id particle is owned here
+        local_.contact_springs().for_each([&](particle_id a, particle_id b, const auto& xi) {
+            const std::size_t ia = p.index_of(a), ib = p.index_of(b);
+            if (slot[ia] == none) return;
+            for (int q = 0; q < ranks; ++q)
+                if (needs(ia, q) && needs(ib, q)) out[std::size_t(q)].push_spring(a, b, xi);
+        });
+        // the breaks seen so far stay with the rank that logs them
+        for (std::size_t k = breaks_seen_; k < local_.breaks().size(); ++k) {
+            const auto& r = local_.breaks()[k];
+            if (plan_.is_owned[p.index_of(r.first)] != 0) logged_.push_back(r);
+        }
+        std::vector<piece> in = swap(out);
+        plan_.boxes = part.boxes;
+        plan_.reach = reach;
+        take(in, std::vector<bond::break_record>{});
+        breaks_seen_ = 0;
+        restart_plan();
+        due_ = false;
+        ++redistributions_;
+        redistribute_seconds_ += MPI_Wtime() - t0;
+    }
 
     /// Numbers `fn(local index, out)` writes for each owned particle (K of them), gathered from
     /// every rank and put in stable-id order: on every rank, `out[id * K + k]` for the ids below
@@ -178,17 +309,19 @@ public:
         return out;
     }
 
-    /// Every rank's breaks, each logged once (by the owner of the bond's first particle), in the
-    /// order one process logs them: by step, then by the pair's stable ids (collective).
+    /// Every rank's breaks, each logged once (by the owner of the bond's first particle when it
+    /// broke), in the order one process logs them: by step, then by the pair's stable ids
+    /// (collective).
     [[nodiscard]] std::vector<bond::break_record> breaks() const {
         const auto& p = local_.particles();
         std::vector<double> mine;
-        for (const auto& b : local_.breaks()) {
-            const std::size_t i = p.index_of(b.first);
-            if (!plan_.is_owned[i]) continue;
+        const auto add = [&](const bond::break_record& b) {
             mine.insert(mine.end(), {b.time, double(b.step), double(b.first), double(b.second), double(int(b.mode)),
                                      b.sigma, b.tau, b.position[0], b.position[1], b.position[2]});
-        }
+        };
+        for (const auto& b : logged_) add(b);
+        for (std::size_t k = breaks_seen_; k < local_.breaks().size(); ++k)
+            if (plan_.is_owned[p.index_of(local_.breaks()[k].first)] != 0) add(local_.breaks()[k]);
         const std::vector<double> all = all_gather(mine);
         std::vector<bond::break_record> out;
         for (std::size_t r = 0; r + 9 < all.size(); r += 10)
@@ -201,29 +334,339 @@ public:
         return out;
     }
 
+    /// Bonds over all ranks, intact and broken, each counted once (collective).
+    [[nodiscard]] std::uint64_t bond_count() const { return comm_.sum(answered_bonds(false)); }
+    /// Intact bonds over all ranks (collective).
+    [[nodiscard]] std::uint64_t intact_bond_count() const { return comm_.sum(answered_bonds(true)); }
+
+    /// The whole scene as one process holds it now, on rank 0 (collective; the other ranks get
+    /// their part back unchanged): its particles in stable-id order, every bond in the scene's
+    /// bond order, the contacts' springs, the break log, the guard.
+    [[nodiscard]] sim_type gather_whole() const {
+        const auto& p = local_.particles();
+        const auto& bs = local_.bonds();
+        std::vector<piece> out;
+        for (int q = 0; q < comm_.size(); ++q) out.emplace_back(empty_store());
+        piece& to = out[0];
+        to.owner.assign(plan_.owned.size(), 0);
+        to.particles.append(p, plan_.owned);
+        for (std::size_t b = 0; b < bs.size(); ++b)
+            if (plan_.is_owned[bs.first()[b]] != 0)
+                to.bonds.push(bs, b, bond_key_[b], p.ids()[bs.first()[b]], p.ids()[bs.second()[b]]);
+        for (std::size_t k = 0; k < detached_.size(); ++k) to.bonds.push(detached_, k);
+        local_.contact_springs().for_each([&](particle_id a, particle_id b, const auto& xi) {
+            if (plan_.is_owned[p.index_of(a)] != 0) to.push_spring(a, b, xi);
+        });
+        auto log = breaks();
+        std::vector<piece> in = swap(out);
+        sim_type whole = local_;
+        if (comm_.rank() == 0) {
+            assembled a = assemble(in);
+            whole.replace_part(std::move(a.particles), std::move(a.bonds), a.springs, std::move(log));
+            whole.set_guard(guard_every_);
+        }
+        return whole;
+    }
+
+    /// Writes the whole scene (`gather_whole`) and `extra` to `path` with `note`, as one process
+    /// writes its checkpoint (io/checkpoint.hpp), from rank 0 (collective): the file resumes on
+    /// any rank count (`load_distributed`) or in one process (`io::load_checkpoint`). A failure
+    /// to write throws the same `io::checkpoint_error` on every rank.
+    template <class... Extra>
+    void save_checkpoint(const std::filesystem::path& path, const io::checkpoint_note& note, const Extra&... extra) const {
+        const sim_type whole = gather_whole();
+        std::string what;
+        if (comm_.rank() == 0) {
+            try {
+                io::save_checkpoint(path, note, whole, extra...);
+            } catch (const std::exception& e) {
+                what = e.what();
+                if (what.empty()) what = "checkpoint " + path.string() + " could not be written";
+            }
+        }
+        comm_.broadcast(what, 0);
+        if (!what.empty()) throw io::checkpoint_error(what);
+    }
+
 private:
+    static constexpr std::uint32_t none = 0xffffffffu;
+
     struct plan {
-        std::vector<std::uint32_t> local;             // whole-scene indices kept here, increasing
+        std::vector<std::uint32_t> local;             // at the set-up: whole-scene indices kept here, increasing
         std::vector<std::uint32_t> owned;             // local indices of the owned ones
         std::vector<std::uint8_t> is_owned;           // by local index
+        std::vector<int> owner;                       // by local index
         std::vector<std::vector<std::uint32_t>> send; // by rank: owned local indices it keeps as ghosts
         std::vector<std::vector<std::uint32_t>> recv; // by rank: local indices of its particles here
-        parallel::box<D> box;
+        std::vector<parallel::box<D>> boxes;
         double reach = 0.0;
         double margin = 0.0;
         std::size_t id_count = 0;
     };
 
-    static plan make_plan(const communicator& comm, const sim_type& whole, double margin) {
+    /// Bonds in the fields of a bond store, with their places in the whole scene's bond order and
+    /// their particles' stable ids: what moves between ranks, and the broken bonds a rank keeps
+    /// aside.
+    struct bond_records {
+        static constexpr int C = bond_store_type::constant_count, H = bond_store_type::history_count;
+        std::vector<std::uint64_t> key;
+        std::vector<particle_id> a, b;
+        std::vector<std::uint8_t> alive;
+        std::vector<scalar> c, h; // C and H a bond
+        [[nodiscard]] std::size_t size() const noexcept { return key.size(); }
+        void push(const bond_store_type& s, std::size_t k, std::uint64_t place, particle_id first, particle_id second) {
+            key.push_back(place);
+            a.push_back(first);
+            b.push_back(second);
+            alive.push_back(s.alive()[k]);
+            for (int q = 0; q < C; ++q) c.push_back(s.constant(q)[k]);
+            for (int q = 0; q < H; ++q) h.push_back(s.history(q)[k]);
+        }
+        void push(const bond_records& r, std::size_t k) {
+            key.push_back(r.key[k]);
+            a.push_back(r.a[k]);
+            b.push_back(r.b[k]);
+            alive.push_back(r.alive[k]);
+            c.insert(c.end(), r.c.begin() + std::ptrdiff_t(k * C), r.c.begin() + std::ptrdiff_t((k + 1) * C));
+            h.insert(h.end(), r.h.begin() + std::ptrdiff_t(k * H), r.h.begin() + std::ptrdiff_t((k + 1) * H));
+        }
+        template <class Archive>
+        void serialize(Archive& ar) {
+            ar(key)(a)(b)(alive)(c)(h);
+        }
+    };
+
+    /// What one rank sends another in a cut: particle rows with their new owners, bonds, springs.
+    struct piece {
+        explicit piece(store_type empty) : particles(std::move(empty)) {}
+        store_type particles;
+        std::vector<std::int32_t> owner;
+        bond_records bonds;
+        std::vector<particle_id> spring_a, spring_b;
+        std::vector<scalar> spring_xi; // history_size a pair
+        template <class Xi>
+        void push_spring(particle_id a, particle_id b, const Xi& xi) {
+            spring_a.push_back(a);
+            spring_b.push_back(b);
+            spring_xi.insert(spring_xi.end(), xi.begin(), xi.end());
+        }
+        template <class Archive>
+        void serialize(Archive& ar) {
+            ar(particles)(owner)(bonds)(spring_a)(spring_b)(spring_xi);
+        }
+    };
+
+    /// A part put together from pieces, in increasing stable id.
+    struct assembled {
+        store_type particles;
+        std::vector<int> owner;
+        bond_store_type bonds;
+        std::vector<std::uint64_t> keys;
+        bond_records detached;
+        springs_type springs;
+    };
+
+    [[nodiscard]] store_type empty_store() const {
+        const auto& p = local_.particles();
+        store_type e(p.dimension());
+        for (const auto& m : p.materials()) e.add_material(m);
+        return e;
+    }
+
+    [[nodiscard]] assembled assemble(const std::vector<piece>& in) const {
+        assembled out{empty_store(), {}, {}, {}, {}, {}};
+        std::vector<int> owner;
+        for (const piece& pc : in) {
+            std::vector<std::uint32_t> all(pc.particles.size());
+            std::iota(all.begin(), all.end(), 0u);
+            out.particles.append(pc.particles, all);
+            owner.insert(owner.end(), pc.owner.begin(), pc.owner.end());
+        }
+        std::vector<std::uint32_t> order(out.particles.size());
+        std::iota(order.begin(), order.end(), 0u);
+        const auto ids = out.particles.ids();
+        std::sort(order.begin(), order.end(), [&](std::uint32_t u, std::uint32_t v) { return ids[u] < ids[v]; });
+        out.particles.select(order);
+        for (const std::uint32_t k : order) out.owner.push_back(owner[k]);
+        // the bonds in the whole scene's order
+        std::vector<std::pair<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>>> bonds;
+        for (std::uint32_t s = 0; s < in.size(); ++s)
+            for (std::uint32_t k = 0; k < in[s].bonds.size(); ++k) bonds.push_back({in[s].bonds.key[k], {s, k}});
+        std::sort(bonds.begin(), bonds.end());
+        constexpr int C = bond_records::C, H = bond_records::H;
+        for (const auto& [key, at] : bonds) {
+            const bond_records& r = in[at.first].bonds;
+            const std::size_t k = at.second;
+            const std::size_t i = out.particles.find(r.a[k]), j = out.particles.find(r.b[k]);
+            if (i == store_type::npos || j == store_type::npos) {
+                if (r.alive[k] != 0)
+                    throw std::logic_error("distributed_simulation: intact bond " + std::to_string(key) +
+                                           " reached a rank without both its particles");
+                out.detached.push(r, k);
+                continue;
+            }
+            std::array<scalar, std::size_t(C)> c{};
+            std::array<scalar, std::size_t(H)> h{};
+            for (int q = 0; q < C; ++q) c[std::size_t(q)] = r.c[k * C + std::size_t(q)];
+            for (int q = 0; q < H; ++q) h[std::size_t(q)] = r.h[k * H + std::size_t(q)];
+            out.bonds.add(std::uint32_t(i), std::uint32_t(j), c, h);
+            if (r.alive[k] == 0) out.bonds.break_bond(out.bonds.size() - 1);
+            out.keys.push_back(key);
+        }
+        constexpr int HS = sim_type::history_size;
+        for (const piece& pc : in)
+            for (std::size_t k = 0; k < pc.spring_a.size(); ++k) {
+                std::array<scalar, std::size_t(HS)> xi{};
+                for (int q = 0; q < HS; ++q) xi[std::size_t(q)] = pc.spring_xi[k * HS + std::size_t(q)];
+                out.springs.add(pc.spring_a[k], pc.spring_b[k], xi);
+            }
+        out.springs.sort();
+        return out;
+    }
+
+    /// Installs this rank's new part from the pieces it received.
+    void take(const std::vector<piece>& in, std::vector<bond::break_record> log) {
+        assembled a = assemble(in);
+        local_.replace_part(std::move(a.particles), std::move(a.bonds), a.springs, std::move(log));
+        bond_key_ = std::move(a.keys);
+        detached_ = std::move(a.detached);
+        plan_.owner = std::move(a.owner);
+    }
+
+    /// Every rank's pieces for this one (collective: one all-to-all of their bytes).
+    [[nodiscard]] std::vector<piece> swap(const std::vector<piece>& out) const {
+        const int ranks = comm_.size();
+        std::vector<unsigned char> send;
+        const auto n = static_cast<std::size_t>(ranks);
+        std::vector<int> counts(n), offsets(n), rcounts(n), roffsets(n);
+        for (int q = 0; q < ranks; ++q) {
+            io::byte_writer w;
+            w(out[std::size_t(q)]);
+            if (send.size() + w.bytes().size() > std::size_t(std::numeric_limits<int>::max()))
+                throw invalid_argument("a part to move between ranks exceeds 2 GB; use more ranks");
+            offsets[std::size_t(q)] = int(send.size());
+            counts[std::size_t(q)] = int(w.bytes().size());
+            send.insert(send.end(), w.bytes().begin(), w.bytes().end());
+        }
+        detail::check(MPI_Alltoall(counts.data(), 1, MPI_INT, rcounts.data(), 1, MPI_INT, comm_.handle()),
+                      "MPI_Alltoall (cut)");
+        std::size_t total = 0;
+        for (int q = 0; q < ranks; ++q) {
+            roffsets[std::size_t(q)] = int(total);
+            total += std::size_t(rcounts[std::size_t(q)]);
+        }
+        std::vector<unsigned char> recv(total);
+        detail::check(MPI_Alltoallv(send.data(), counts.data(), offsets.data(), MPI_BYTE, recv.data(), rcounts.data(),
+                                    roffsets.data(), MPI_BYTE, comm_.handle()),
+                      "MPI_Alltoallv (cut)");
+        redistribute_bytes_ += send.size();
+        std::vector<piece> in;
+        for (int q = 0; q < ranks; ++q) {
+            in.emplace_back(empty_store());
+            io::byte_reader r(std::span<const unsigned char>(recv.data() + roffsets[std::size_t(q)],
+                                                             std::size_t(rcounts[std::size_t(q)])),
+                              "the part from rank " + std::to_string(q));
+            r(in.back());
+        }
+        return in;
+    }
+
+    /// After a cut: the owned particles, the ghost lists, the buffers and the places the margin
+    /// is measured from, from the local particles' owners (`plan_.owner`).
+    void restart_plan() {
+        const auto& p = local_.particles();
+        const int ranks = comm_.size(), me = comm_.rank();
+        plan_.owned.clear();
+        plan_.is_owned.assign(p.size(), 0);
+        plan_.send.assign(std::size_t(ranks), {});
+        plan_.recv.assign(std::size_t(ranks), {});
+        origin_.clear();
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const int q = plan_.owner[i];
+            if (q != me) {
+                plan_.recv[std::size_t(q)].push_back(std::uint32_t(i));
+                continue;
+            }
+            plan_.owned.push_back(std::uint32_t(i));
+            plan_.is_owned[i] = 1;
+            const auto xi = position(p, i);
+            for (int c = 0; c < D; ++c) origin_.push_back(xi[std::size_t(c)]);
+            for (int r = 0; r < ranks; ++r)
+                if (r != me && plan_.boxes[std::size_t(r)].distance(xi) <= plan_.reach)
+                    plan_.send[std::size_t(r)].push_back(std::uint32_t(i));
+        }
+        send_buf_.clear();
+        recv_buf_.clear();
+        for (std::size_t q = 0; q < plan_.send.size(); ++q) {
+            send_buf_.emplace_back(plan_.send[q].size() * std::size_t(ghost_width));
+            recv_buf_.emplace_back(plan_.recv[q].size() * std::size_t(ghost_width));
+        }
+        plan_.local.clear();
+    }
+
+    [[nodiscard]] static std::array<double, std::size_t(D)> position(const store_type& p, std::size_t i) {
+        std::array<double, std::size_t(D)> x;
+        for (int c = 0; c < D; ++c) x[std::size_t(c)] = double(p.x(c)[i]);
+        return x;
+    }
+    [[nodiscard]] static double distance(const store_type& p, std::size_t i, std::size_t j) {
+        double d2 = 0.0;
+        for (int c = 0; c < D; ++c) {
+            const double d = double(p.x(c)[j]) - double(p.x(c)[i]);
+            d2 += d * d;
+        }
+        return std::sqrt(d2);
+    }
+
+    /// 1 + the intact bonds of each owned particle (`slot`: its number among the owned, by local index).
+    [[nodiscard]] std::vector<std::uint64_t> owned_weights(const std::vector<std::uint32_t>& slot) const {
+        const auto& bs = local_.bonds();
+        std::vector<std::uint64_t> w(plan_.owned.size(), 1);
+        for (std::size_t b = 0; b < bs.size(); ++b) {
+            if (bs.alive()[b] == 0) continue;
+            if (slot[bs.first()[b]] != none) ++w[slot[bs.first()[b]]];
+            if (slot[bs.second()[b]] != none) ++w[slot[bs.second()[b]]];
+        }
+        return w;
+    }
+    /// Whether the heaviest part exceeds the rebalance limit times the mean (collective).
+    [[nodiscard]] bool imbalanced() const {
+        std::vector<std::uint32_t> slot(local_.particles().size(), none);
+        for (std::size_t m = 0; m < plan_.owned.size(); ++m) slot[plan_.owned[m]] = std::uint32_t(m);
+        std::uint64_t mine = 0;
+        for (const std::uint64_t v : owned_weights(slot)) mine += v;
+        const double heaviest = comm_.max(double(mine));
+        const double mean = double(comm_.sum(mine)) / double(comm_.size());
+        return heaviest > rebalance_limit_ * mean;
+    }
+    /// Bonds this rank answers for: those whose first particle it owns, and its broken records.
+    [[nodiscard]] std::uint64_t answered_bonds(bool intact_only) const {
+        const auto& bs = local_.bonds();
+        std::uint64_t n = intact_only ? 0 : detached_.size();
+        for (std::size_t b = 0; b < bs.size(); ++b)
+            if (plan_.is_owned[bs.first()[b]] != 0 && (!intact_only || bs.alive()[b] != 0)) ++n;
+        return n;
+    }
+
+    void require_weights(const parallel::partition<D>& part, std::uint64_t n) const {
+        for (std::size_t q = 0; q < part.weight.size(); ++q)
+            if (part.weight[q] == 0)
+                throw invalid_argument(std::to_string(part.weight.size()) + " ranks are more than this scene of " +
+                                       std::to_string(n) + " particles can be cut into: part " + std::to_string(q) +
+                                       " holds none");
+    }
+
+    plan make_plan(const communicator& comm, const sim_type& whole, double margin) const {
         if (!std::isfinite(margin) || margin < 0.0)
             throw invalid_argument("decomposition margin must be a finite number >= 0, got " +
                                    floe::detail::format_value(margin));
-        if (whole.step_count() != 0)
-            throw invalid_argument("distribute a scene before its first step (it has taken " +
-                                   std::to_string(whole.step_count()) + ")");
         const auto& p = whole.particles();
         const std::size_t n = p.size();
         if (n == 0) throw invalid_argument("the scene is empty: add particles before distributing it");
+        for (std::size_t i = 1; i < n; ++i)
+            if (p.ids()[i] <= p.ids()[i - 1])
+                throw invalid_argument("distribute a scene whose particles are in increasing stable id (sort_particles "
+                                       "reorders them; distribute before it)");
         std::array<std::vector<double>, std::size_t(D)> x;
         std::array<std::span<const double>, std::size_t(D)> xs;
         for (int c = 0; c < D; ++c) {
@@ -238,24 +681,16 @@ private:
                 if (bs.alive()[b] == 0) continue;
                 ++w[bs.first()[b]];
                 ++w[bs.second()[b]];
-                double d2 = 0.0;
-                for (std::size_t c = 0; c < std::size_t(D); ++c) {
-                    const double d = x[c][bs.second()[b]] - x[c][bs.first()[b]];
-                    d2 += d * d;
-                }
-                longest = std::max(longest, std::sqrt(d2));
+                longest = std::max(longest, distance(p, bs.first()[b], bs.second()[b]));
             }
         }
         const int ranks = comm.size(), me = comm.rank();
         const auto part = parallel::rcb_partition<D>(xs, w, ranks);
-        for (int q = 0; q < ranks; ++q)
-            if (part.weight[std::size_t(q)] == 0)
-                throw invalid_argument(std::to_string(ranks) + " ranks are more than this scene of " + std::to_string(n) +
-                                       " particles can be cut into: part " + std::to_string(q) + " holds none");
+        require_weights(part, n);
         plan out;
         out.margin = margin;
         out.reach = parallel::ghost_reach(double(p.max_radius()), double(whole.skin()), longest) + margin;
-        out.box = part.boxes[std::size_t(me)];
+        out.boxes = part.boxes;
         for (const particle_id id : p.ids()) out.id_count = std::max(out.id_count, std::size_t(id) + 1);
         const auto ghosts = parallel::ghost_sets<D>(xs, part, out.reach);
         std::vector<std::uint32_t> keep;
@@ -263,22 +698,9 @@ private:
             if (part.part[i] == me) keep.push_back(std::uint32_t(i));
         keep.insert(keep.end(), ghosts[std::size_t(me)].begin(), ghosts[std::size_t(me)].end());
         std::sort(keep.begin(), keep.end());
-        std::vector<std::uint32_t> local_of(n, 0xffffffffu);
-        for (std::size_t m = 0; m < keep.size(); ++m) local_of[keep[m]] = std::uint32_t(m);
-        out.is_owned.assign(keep.size(), 0);
-        for (std::size_t m = 0; m < keep.size(); ++m)
-            if (part.part[keep[m]] == me) {
-                out.owned.push_back(std::uint32_t(m));
-                out.is_owned[m] = 1;
-            }
-        out.send.resize(std::size_t(ranks));
-        out.recv.resize(std::size_t(ranks));
-        for (int q = 0; q < ranks; ++q) {
-            if (q == me) continue;
-            for (const std::uint32_t i : ghosts[std::size_t(q)]) // my particles that q keeps, by index
-                if (part.part[i] == me) out.send[std::size_t(q)].push_back(local_of[i]);
-            for (const std::uint32_t i : ghosts[std::size_t(me)]) // q's particles I keep, by index
-                if (part.part[i] == q) out.recv[std::size_t(q)].push_back(local_of[i]);
+        for (const std::uint32_t i : keep) {
+            out.owner.push_back(part.part[i]);
+            if (part.part[i] == me) out.owned.push_back(std::uint32_t(out.owner.size() - 1));
         }
         out.local = std::move(keep);
         return out;
@@ -328,9 +750,10 @@ private:
         ++exchanges_;
     }
 
-    /// Every rank stops with the same error when a particle anywhere moved more than half the
-    /// margin from its place at the set-up.
-    void check_margin(const store_type& p) const {
+    /// Every rank stops with the same error when a particle anywhere has moved more than half the
+    /// margin since the last cut; with migration on, a particle that has moved a quarter of it
+    /// makes the next cut due (after this step).
+    void check_margin(const store_type& p) {
         const auto moved2 = [&](std::size_t m) {
             double d2 = 0.0;
             for (int c = 0; c < D; ++c) {
@@ -341,8 +764,9 @@ private:
         };
         double worst = 0.0; // a loop without branches first: the common case finds nothing
         for (std::size_t m = 0; m < plan_.owned.size(); ++m) worst = std::max(worst, moved2(m));
-        const double limit = 0.5 * plan_.margin;
-        if (!comm_.any(worst > limit * limit)) return;
+        const double most = comm_.max(worst), half = 0.5 * plan_.margin, quarter = 0.25 * plan_.margin;
+        if (migrate_ && most > quarter * quarter) due_ = true;
+        if (most <= half * half) return;
         std::uint32_t who = 0;
         for (std::size_t m = 0; m < plan_.owned.size(); ++m)
             if (moved2(m) == worst) {
@@ -351,10 +775,12 @@ private:
             }
         const auto [far, id] = comm_.max_at(std::sqrt(worst), who);
         throw invalid_argument("particle " + std::to_string(id) + " moved " + floe::detail::format_value(far) +
-                               " m from where the decomposition placed it, more than half its margin of " +
-                               floe::detail::format_value(plan_.margin) +
-                               " m: the parts are cut once (particles do not move between ranks yet); give a "
-                               "larger margin");
+                               " m since the parts were cut, more than half their margin of " +
+                               floe::detail::format_value(plan_.margin) + " m" +
+                               (migrate_ ? std::string(" within one step (the parts are cut again when a particle has "
+                                                       "moved a quarter of it): give a larger margin")
+                                         : std::string(": the parts are not cut again (set_migration(false)); give a "
+                                                       "larger margin or let them be cut")));
     }
 
     /// Every rank's `mine`, in rank order (collective).
@@ -373,13 +799,46 @@ private:
     }
 
     communicator comm_;
-    plan plan_;
     sim_type local_;
-    std::vector<double> origin_; // owned particles' positions at the set-up
+    plan plan_;
+    std::vector<double> origin_;              // owned particles' positions at the last cut
+    std::vector<std::uint64_t> bond_key_;     // each local bond's place in the whole scene's bond order
+    bond_records detached_;                   // broken bonds answered for here, not in the store
+    std::vector<bond::break_record> logged_;  // breaks logged here before the last cut
+    std::size_t breaks_seen_ = 0;             // local breaks before that are in logged_ (or another rank's)
+    bool migrate_ = true, due_ = false;
+    double rebalance_limit_ = 0.0;
+    std::size_t rebalance_every_ = 1000;
+    std::uint64_t redistributions_ = 0;
+    mutable std::uint64_t redistribute_bytes_ = 0; // counted by every exchange of parts
+    double redistribute_seconds_ = 0.0;
     std::size_t guard_every_ = 0;
     double exchange_seconds_ = 0.0;
     std::uint64_t exchanges_ = 0;
     std::vector<std::vector<double>> send_buf_, recv_buf_;
 };
+
+/// Reads the checkpoint at `path` (written by `distributed_simulation::save_checkpoint` on any
+/// rank count, or by one process) into `whole` (a simulation of the same model, built as the
+/// scene was; its state is replaced) and `extra` on every rank of `comm`, and cuts it over the
+/// ranks with `margin` (collective). A file that any rank cannot read stops every rank with the
+/// same `io::checkpoint_error`.
+template <class Model, class... Extra>
+[[nodiscard]] distributed_simulation<Model> load_distributed(const communicator& comm, const std::filesystem::path& path,
+                                                             simulation<Model> whole, double margin, Extra&... extra) {
+    std::string what;
+    try {
+        io::load_checkpoint(path, whole, extra...);
+    } catch (const std::exception& e) {
+        what = e.what();
+        if (what.empty()) what = "checkpoint " + path.string() + " could not be read";
+    }
+    const int bad = comm.first_rank_where(!what.empty());
+    if (bad >= 0) {
+        comm.broadcast(what, bad);
+        throw io::checkpoint_error(what + (comm.size() > 1 ? " (on rank " + std::to_string(bad) + ")" : std::string()));
+    }
+    return distributed_simulation<Model>(comm, std::move(whole), margin);
+}
 
 } // namespace floe::mpi

@@ -117,6 +117,17 @@ public:
     }
     /// Pairs with a history taken.
     [[nodiscard]] std::size_t size() const noexcept { return springs_.size(); }
+    /// Calls `fn(a, b, xi)` for each pair taken, a < b (stable ids), its history as seen from a,
+    /// in increasing (a, b).
+    template <class Fn>
+    void for_each(Fn&& fn) const {
+        for (const spring& s : springs_) fn(s.a, s.b, s.xi);
+    }
+    /// Adds the history xi (as seen from a) of the pair of stable ids a < b, as `for_each`
+    /// hands it out: how a rank gathers the springs of the pairs that move to it
+    /// (mpi/decomposition.hpp). Call `sort` after the last before `give`.
+    void add(particle_id a, particle_id b, const std::array<S, std::size_t(H)>& xi) { springs_.push_back({a, b, xi}); }
+    void sort() { std::sort(springs_.begin(), springs_.end(), before); }
 
 private:
     struct spring {

@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <span>
 #include <string>
@@ -253,6 +254,48 @@ public:
         apply(id_);
         std::fill(index_of_.begin(), index_of_.end(), unknown);
         for (std::size_t n = 0; n < id_.size(); ++n) index_of_[id_[n]] = static_cast<std::uint32_t>(n);
+    }
+
+    /// Appends the particles at indices rows[0], rows[1], ... of `from`, a store of the same
+    /// scene (the same materials), with their stable ids and their whole state: how a rank takes
+    /// the particles that move to it (mpi/decomposition.hpp). Throws `floe::invalid_argument` for
+    /// another dimension or materials, an index out of range, or an id this store has already.
+    void append(const particle_store& from, std::span<const std::uint32_t> rows) {
+        if (std::memcmp(&dim_, &from.dim_, sizeof(Dim)) != 0)
+            throw invalid_argument("append: the stores are of different dimensions (thickness)");
+        bool same = materials_.size() == from.materials_.size();
+        for (std::size_t m = 0; same && m < materials_.size(); ++m) {
+            const auto &a = materials_[m], &b = from.materials_[m];
+            same = a.density == b.density && a.youngs_modulus == b.youngs_modulus && a.poisson == b.poisson;
+        }
+        if (!same) throw invalid_argument("append: the stores have different materials (not parts of one scene)");
+        for (const std::uint32_t i : rows) {
+            if (i >= from.size()) throw invalid_argument("append: particle index " + std::to_string(i) + " is out of range");
+            const particle_id id = from.id_[i];
+            if (id < index_of_.size() && index_of_[id] != unknown)
+                throw invalid_argument("append: particle id " + std::to_string(id) + " is in the store already");
+            if (id >= index_of_.size()) index_of_.resize(std::size_t(id) + 1, unknown);
+            index_of_[id] = static_cast<std::uint32_t>(id_.size());
+            const auto push = [&](auto& to, const auto& src) { to.push_back(src[i]); };
+            for (int k = 0; k < D; ++k) {
+                push(x_[k], from.x_[k]);
+                push(v_[k], from.v_[k]);
+                push(f_[k], from.f_[k]);
+            }
+            for (int k = 0; k < R; ++k) {
+                push(w_[k], from.w_[k]);
+                push(t_[k], from.t_[k]);
+            }
+            for (int k = 0; k < Q; ++k) push(q_[k], from.q_[k]);
+            push(radius_, from.radius_);
+            push(mass_, from.mass_);
+            push(inertia_, from.inertia_);
+            push(inv_mass_, from.inv_mass_);
+            push(inv_inertia_, from.inv_inertia_);
+            push(material_, from.material_);
+            push(motion_, from.motion_);
+            id_.push_back(id);
+        }
     }
 
     /// Every field in a fixed order, for checkpoints (io/checkpoint.hpp). Loading throws
