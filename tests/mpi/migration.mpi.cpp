@@ -144,3 +144,62 @@ TEST_CASE("mpi checkpoint: a file that cannot be read or written stops every ran
     CHECK_THROWS_WITH_AS(ds.save_checkpoint("no_such_directory/checkpoint.bin", {}), doctest::Contains("cannot write"),
                          floe::io::checkpoint_error);
 }
+
+namespace {
+
+using model3 = floe::model<floe::sphere3d<double>, floe::contact::hertz, floe::bond::parallel_bond>;
+using sim3 = floe::simulation<model3>;
+
+/// The paper's compression block in 3D at d = 20 mm between plates of particles, the top plate
+/// at 2 m/s.
+sim3 block3() {
+    auto spec = floe::scene::paper_specimen(floe::scene::test_kind::compression, 0.02);
+    spec.speed = 2.0;
+    sim3 sim{floe::sphere3d<double>{}, floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
+             floe::bond::parallel_bond{{.youngs_modulus = 1e9, .tensile_strength = 1e6}}};
+    spec.material = sim.add_material({920.0, 1e9, 0.3});
+    spec.tool_material = spec.material;
+    const auto sp = floe::scene::build_specimen(sim, spec);
+    floe::scene::bond_specimen(sim, sp);
+    sim.set_time_step(0.5 * sim.critical_time_step());
+    return sim;
+}
+
+/// Position, velocity, force, spin, torque and orientation of every sphere, by stable id.
+constexpr int width3 = 19;
+template <class Store>
+void state3(const Store& p, std::size_t i, double* o) {
+    for (int c = 0; c < 3; ++c) {
+        o[c] = p.x(c)[i];
+        o[3 + c] = p.v(c)[i];
+        o[6 + c] = p.f(c)[i];
+        o[9 + c] = p.omega(c)[i];
+        o[12 + c] = p.torque(c)[i];
+    }
+    for (int c = 0; c < 4; ++c) o[15 + c] = p.orientation(c)[i];
+}
+
+} // namespace
+
+TEST_CASE("mpi migration: the 3D compression block, cut again as it is pressed, has the bits of one process") {
+    const floe::mpi::communicator comm;
+    sim3 whole = block3();
+    floe::mpi::distributed_simulation<model3> ds(comm, block3(), 0.001);
+    const std::size_t n = whole.particles().size();
+    for (int round = 0; round < 4; ++round) {
+        whole.step(400);
+        ds.step(400);
+        const auto& p = ds.local().particles();
+        const auto got = ds.gather_by_id<width3>([&](std::size_t i, auto& o) { state3(p, i, o.data()); });
+        std::vector<double> want(n * width3);
+        for (std::size_t i = 0; i < n; ++i) state3(whole.particles(), i, want.data() + whole.particles().ids()[i] * width3);
+        CHECK(differing_bits(got, want) == 0);
+        CHECK(differing_breaks(ds.breaks(), whole.breaks()) == 0);
+        CHECK(ds.comm().sum(ds.owned().size()) == n);
+        CHECK(ds.bond_count() == whole.bonds().size());
+        CHECK(ds.intact_bond_count() == whole.bonds().intact());
+    }
+    MESSAGE("rank " << comm.rank() << " of " << comm.size() << ": " << n << " spheres, " << whole.bonds().size()
+                    << " bonds, " << whole.breaks().size() << " broken; " << ds.redistributions() << " cuts");
+    CHECK(ds.redistributions() >= 2);
+}

@@ -30,7 +30,8 @@
 
 namespace floe::mpi {
 
-/// An MPI call failed; what() names the call and MPI's message.
+/// An MPI call failed (what() names the call and MPI's message), or a collective step of the
+/// decomposition failed on some rank (what() names the rank and the reason).
 class error : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;

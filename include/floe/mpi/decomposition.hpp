@@ -269,10 +269,12 @@ public:
             const auto& r = local_.breaks()[k];
             if (plan_.is_owned[p.index_of(r.first)] != 0) logged_.push_back(r);
         }
-        std::vector<piece> in = swap(out);
+        collectively([&] {
+            const std::vector<piece> in = swap(out);
+            take(in, std::vector<bond::break_record>{});
+        });
         plan_.boxes = part.boxes;
         plan_.reach = reach;
-        take(in, std::vector<bond::break_record>{});
         breaks_seen_ = 0;
         restart_plan();
         due_ = false;
@@ -358,13 +360,14 @@ public:
             if (plan_.is_owned[p.index_of(a)] != 0) to.push_spring(a, b, xi);
         });
         auto log = breaks();
-        std::vector<piece> in = swap(out);
         sim_type whole = local_;
-        if (comm_.rank() == 0) {
+        collectively([&] {
+            const std::vector<piece> in = swap(out);
+            if (comm_.rank() != 0) return;
             assembled a = assemble(in);
             whole.replace_part(std::move(a.particles), std::move(a.bonds), a.springs, std::move(log));
             whole.set_guard(guard_every_);
-        }
+        });
         return whole;
     }
 
@@ -465,6 +468,23 @@ private:
         bond_records detached;
         springs_type springs;
     };
+
+    /// Runs `fn` on every rank; where it throws on any, every rank throws `mpi::error` with the
+    /// lowest such rank's message, so no rank is left waiting in the next collective call.
+    template <class Fn>
+    void collectively(Fn&& fn) const {
+        std::string what;
+        try {
+            fn();
+        } catch (const std::exception& e) {
+            what = e.what();
+            if (what.empty()) what = "an error";
+        }
+        const int root = comm_.first_rank_where(!what.empty());
+        if (root < 0) return;
+        comm_.broadcast(what, root);
+        throw error("distributed_simulation: " + what + " (on rank " + std::to_string(root) + ")");
+    }
 
     [[nodiscard]] store_type empty_store() const {
         const auto& p = local_.particles();

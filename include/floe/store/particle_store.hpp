@@ -28,6 +28,7 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace floe {
@@ -261,8 +262,9 @@ public:
     /// the particles that move to it (mpi/decomposition.hpp). Throws `floe::invalid_argument` for
     /// another dimension or materials, an index out of range, or an id this store has already.
     void append(const particle_store& from, std::span<const std::uint32_t> rows) {
-        if (std::memcmp(&dim_, &from.dim_, sizeof(Dim)) != 0)
-            throw invalid_argument("append: the stores are of different dimensions (thickness)");
+        if constexpr (!std::is_empty_v<Dim>) // a disk's thickness; a sphere has no state
+            if (std::memcmp(&dim_, &from.dim_, sizeof(Dim)) != 0)
+                throw invalid_argument("append: the stores are of different dimensions (thickness)");
         bool same = materials_.size() == from.materials_.size();
         for (std::size_t m = 0; same && m < materials_.size(); ++m) {
             const auto &a = materials_[m], &b = from.materials_[m];
