@@ -20,8 +20,14 @@ install(DIRECTORY "${PROJECT_SOURCE_DIR}/include/"
 # find_package(floe COMPONENTS core) has it too.
 install(TARGETS floe_core floe_native EXPORT floeCoreTargets)
 install(TARGETS floe_io floe_floe EXPORT floeIoTargets)
+set(floe_export_sets floeCoreTargets floeIoTargets)
+# floe::mpi (the domain decomposition, MPI::MPI_CXX), when this build defines it.
+if(FLOE_MPI)
+  install(TARGETS floe_mpi EXPORT floeMpiTargets)
+  list(APPEND floe_export_sets floeMpiTargets)
+endif()
 
-foreach(export_set IN ITEMS floeCoreTargets floeIoTargets)
+foreach(export_set IN LISTS floe_export_sets)
   install(EXPORT ${export_set}
     NAMESPACE floe::
     DESTINATION "${FLOE_INSTALL_CMAKEDIR}"

@@ -144,6 +144,14 @@ if(FLOE_INSTALL)
   # floe::native carries this build's SIMD level and flags; floe::floe adds none.
   floe_consumer_test(find_package_native native FIXTURE floe_package_prefix
     "-DCMAKE_PREFIX_PATH=${floe_package_prefix}" "-DFLOE_EXPECTED_SIMD=${FLOE_SIMD_LEVEL}")
+  # find_package(floe COMPONENTS core mpi) and floe::mpi, run as a one-rank
+  # singleton (as root in CI, which OpenMPI refuses without these).
+  if(FLOE_MPI)
+    floe_consumer_test(find_package_mpi mpi FIXTURE floe_package_prefix
+      "-DCMAKE_PREFIX_PATH=${floe_package_prefix}")
+    set_tests_properties(package.find_package_mpi PROPERTIES
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1" TIMEOUT 300)
+  endif()
 endif()
 
 floe_consumer_test(add_subdirectory add_subdirectory
