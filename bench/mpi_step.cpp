@@ -9,7 +9,9 @@
 ///  - the share of the step in the ghost exchange (the slowest rank's), the values and messages
 ///    sent per step over all ranks, and the bytes;
 ///  - the parts: the fewest and most owned particles, the most ghosts, and the imbalance, the
-///    most owned over the mean.
+///    most owned over the mean;
+///  - the cuts made during the batches, and the cost of one cut (`rebalance`, the median of
+///    three, the slowest rank): microseconds and the bytes all ranks sent.
 ///
 ///   mpiexec -n N floe_mpi_step [--dim 2|3] [--d metres] [--margin metres] [--warm N] [--batches N] [--steps N]
 ///
@@ -108,15 +110,27 @@ int run(const floe::mpi::communicator& comm, Dim dim, const options& o) {
     std::vector<double> counts{-double(owned), -double(ds.ghost_count())}, tops{double(owned), double(ds.ghost_count())};
     comm.min_max(counts, tops);
     const std::uint64_t values = comm.sum(ds.values_sent_per_step()), messages = comm.sum(ds.messages_per_step());
+    // the cost of one cut (redistribute), timed over the slowest rank: cut three times, the median
+    const std::uint64_t cuts_in_run = ds.redistributions(), bytes0 = ds.redistribute_bytes();
+    std::vector<double> cut;
+    for (int k = 0; k < 3; ++k) {
+        MPI_Barrier(comm.handle());
+        const double t0 = MPI_Wtime();
+        ds.rebalance();
+        cut.push_back(comm.max(MPI_Wtime() - t0));
+    }
+    std::sort(cut.begin(), cut.end());
+    const std::uint64_t cut_bytes = comm.sum(ds.redistribute_bytes() - bytes0) / 3;
     if (comm.rank() == 0)
         std::printf("ranks=%d dim=%d d=%g particles=%zu bonds=%zu margin=%g median_us=%.3f min_us=%.3f "
                     "bond_steps_per_s=%.6g particle_steps_per_s=%.6g exchange_share=%.4f values_per_step=%llu "
                     "bytes_per_step=%llu messages_per_step=%llu owned_min=%.0f owned_max=%.0f ghosts_max=%.0f "
-                    "imbalance=%.4f\n",
+                    "imbalance=%.4f cuts_in_run=%llu cut_us=%.1f cut_bytes=%llu\n",
                     comm.size(), o.dim, o.d, n, bonds, o.margin, 1e6 * median, 1e6 * per_step.front(),
                     double(bonds) / median, double(n) / median, share[0] / busy, (unsigned long long)values,
                     (unsigned long long)(values * sizeof(double)), (unsigned long long)messages, -counts[0], tops[0],
-                    tops[1], tops[0] / (double(n) / comm.size()));
+                    tops[1], tops[0] / (double(n) / comm.size()), (unsigned long long)cuts_in_run, 1e6 * cut[1],
+                    (unsigned long long)cut_bytes);
     return 0;
 }
 
