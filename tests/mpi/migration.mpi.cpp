@@ -9,6 +9,7 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -92,6 +93,26 @@ TEST_CASE("mpi migration: a granular cloud that packs and flows keeps the bits o
                     << contacts << " contacts");
     CHECK(ds.redistributions() >= 3);
     CHECK(contacts > 500); // it packed: the springs moved with the particles
+}
+
+TEST_CASE("mpi shared bonds: every rank's copy of a bond across two parts is the same to the bit, and a tampered one is found") {
+    const floe::mpi::communicator comm;
+    distributed ds(comm, beam(0.01), 0.002);
+    ds.set_bond_check(100);
+    CHECK_NOTHROW(ds.step(1500)); // compared 15 times, across the cuts of the run
+    // each rank changes one bond whose first particle it does not own (kept by its owner too)
+    auto& bs = ds.local().bonds();
+    bool tampered = false;
+    for (std::size_t b = 0; b < bs.size() && !tampered; ++b)
+        if (!ds.is_owned(bs.first()[b]) && bs.alive()[b] != 0) {
+            bs.history(0)[b] = std::nextafter(bs.history(0)[b], 1.0);
+            tampered = true;
+        }
+    CHECK(tampered == (comm.size() > 1));
+    if (comm.any(tampered))
+        CHECK_THROWS_WITH_AS(ds.check_shared_bonds(), doctest::Contains("copies of bond"), floe::mpi::error);
+    else
+        CHECK_NOTHROW(ds.check_shared_bonds());
 }
 
 TEST_CASE("mpi checkpoint: written on two ranks, resumed on every rank count and in one process") {

@@ -55,6 +55,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
@@ -157,6 +158,39 @@ public:
         rebalance_every_ = every;
     }
 
+    /// A debug mode: every `every` steps (0: never, the default), every rank's copy of each bond
+    /// (a bond across two parts is kept and computed by both) is compared with every other
+    /// rank's, bit for bit; a difference stops every rank with an error naming the bond
+    /// (`check_shared_bonds`). Costs an all-gather of every rank's bonds.
+    void set_bond_check(std::size_t every) noexcept { bond_check_every_ = every; }
+    /// The comparison of `set_bond_check` now (collective): throws `floe::mpi::error` on every
+    /// rank when two ranks' copies of a bond differ in any bit of its history or state.
+    void check_shared_bonds() const {
+        const auto& p = local_.particles();
+        const auto& bs = local_.bonds();
+        constexpr int H = bond_records::H;
+        std::vector<double> mine; // per bond: key, first id, second id, alive, history
+        for (std::size_t b = 0; b < bs.size(); ++b) {
+            mine.insert(mine.end(), {double(bond_key_[b]), double(p.ids()[bs.first()[b]]),
+                                     double(p.ids()[bs.second()[b]]), double(bs.alive()[b])});
+            for (int q = 0; q < H; ++q) mine.push_back(double(bs.history(q)[b]));
+        }
+        const std::vector<double> all = all_gather(mine);
+        constexpr std::size_t w = 4 + std::size_t(H);
+        std::vector<std::size_t> at(all.size() / w);
+        std::iota(at.begin(), at.end(), std::size_t(0));
+        std::stable_sort(at.begin(), at.end(), [&](std::size_t u, std::size_t v) { return all[u * w] < all[v * w]; });
+        for (std::size_t k = 1; k < at.size(); ++k) {
+            const double* a = &all[at[k - 1] * w];
+            const double* b = &all[at[k] * w];
+            if (a[0] != b[0] || std::memcmp(a, b, w * sizeof(double)) == 0) continue;
+            throw error("distributed_simulation: two ranks' copies of bond " + std::to_string(std::uint64_t(a[0])) +
+                        " (particles " + std::to_string(std::uint64_t(a[1])) + " and " +
+                        std::to_string(std::uint64_t(a[2])) + ") differ at step " +
+                        std::to_string(local_.step_count()));
+        }
+    }
+
     /// Advances `n` steps on every rank (collective: every rank calls it with the same n).
     /// The step's guard (`simulation::set_guard` of the whole scene) runs over all ranks: when it
     /// trips on one, every rank throws the same `floe::simulation_error`.
@@ -168,6 +202,7 @@ public:
         };
         for (; n > 0; --n) { // one at a time: a cut comes between two steps
             local_.step_with(1, between);
+            if (bond_check_every_ != 0 && local_.step_count() % bond_check_every_ == 0) check_shared_bonds();
             if (due_ || (rebalance_limit_ != 0.0 && local_.step_count() % rebalance_every_ == 0 && imbalanced()))
                 redistribute();
         }
@@ -829,6 +864,7 @@ private:
     bool migrate_ = true, due_ = false;
     double rebalance_limit_ = 0.0;
     std::size_t rebalance_every_ = 1000;
+    std::size_t bond_check_every_ = 0;
     std::uint64_t redistributions_ = 0;
     mutable std::uint64_t redistribute_bytes_ = 0; // counted by every exchange of parts
     double redistribute_seconds_ = 0.0;
