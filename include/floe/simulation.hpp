@@ -219,14 +219,7 @@ public:
         store_.select(keep);
         if constexpr (has_fields) fields_.select(keep);
         if constexpr (has_bonds) (void)bonds_.store.select(new_index, bond::swap_parity_of<bond_law, D>);
-        scheduler_.forget_orders();
-        contacts_.list.invalidate();
-        if constexpr (has_contacts) {
-            if (!store_.empty()) {
-                prepare_neighbors();
-                springs.give(store_.ids(), contacts_.list, contacts_.history, store_.size());
-            }
-        }
+        relist(springs);
     }
 
     /// The contacts' springs now, keyed by the stable ids of each pair (empty without a contact
@@ -256,14 +249,7 @@ public:
             bonds_.store = std::move(bonds);
             bonds_.breaks = std::move(breaks);
         }
-        scheduler_.forget_orders();
-        contacts_.list.invalidate();
-        if constexpr (has_contacts) {
-            if (!store_.empty()) {
-                prepare_neighbors();
-                springs.give(store_.ids(), contacts_.list, contacts_.history, store_.size());
-            }
-        }
+        relist(springs);
     }
 
     // --- threads (sim/thread_scheduler.hpp) --------------------------------------------
@@ -379,6 +365,19 @@ public:
 private:
     friend class sim::thread_scheduler<dimension>; // runs the force loops below in shares
     using ledger_type = sim::energy_ledger<dimension, couple_dim>;
+
+    /// After the particles were cut down or replaced: lists the pairs again and gives them the
+    /// springs carried by their stable ids.
+    void relist(const sim::spring_carry<scalar, history_size>& springs) {
+        scheduler_.forget_orders();
+        contacts_.list.invalidate();
+        if constexpr (has_contacts) {
+            if (!store_.empty()) {
+                prepare_neighbors();
+                springs.give(store_.ids(), contacts_.list, contacts_.history, store_.size());
+            }
+        }
+    }
 
     /// Brings the neighbour list up to date (`rebuild`: at once, without the displacement
     /// check, which the threads made on their shares).

@@ -7,6 +7,8 @@
 #include <floe/floe.hpp>
 #include <floe/mpi/decomposition.hpp>
 
+#include "../support/fast_specimen.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -20,17 +22,10 @@ using distributed = floe::mpi::distributed_simulation<model>;
 
 /// The bending beam at diameter d, the pin at 2 m/s, half the critical time step.
 inline sim_type beam(double d) {
-    sim_type sim{floe::disk2d<double>{0.07}, floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
-                 floe::bond::parallel_bond{{.youngs_modulus = 1e9, .tensile_strength = 1e6}}};
-    floe::scene::specimen_spec spec;
-    spec.d = d;
-    spec.speed = 2.0;
-    spec.material = sim.add_material({920.0, 1e9, 0.3});
-    spec.tool_material = spec.material;
-    const auto sp = floe::scene::build_specimen(sim, spec);
-    floe::scene::bond_specimen(sim, sp);
-    sim.set_time_step(0.5 * sim.critical_time_step());
-    return sim;
+    return floe_test::fast_specimen(
+        sim_type{floe::disk2d<double>{0.07}, floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
+                 floe::bond::parallel_bond{{.youngs_modulus = 1e9, .tensile_strength = 1e6}}},
+        floe::scene::test_kind::bending, d);
 }
 
 /// n x n soft disks (E = 1 MPa) of radius 5 mm on a square lattice, just touching, all moving towards the centre

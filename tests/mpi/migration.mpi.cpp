@@ -174,16 +174,10 @@ using sim3 = floe::simulation<model3>;
 /// The paper's compression block in 3D at d = 20 mm between plates of particles, the top plate
 /// at 2 m/s.
 sim3 block3() {
-    auto spec = floe::scene::paper_specimen(floe::scene::test_kind::compression, 0.02);
-    spec.speed = 2.0;
-    sim3 sim{floe::sphere3d<double>{}, floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
-             floe::bond::parallel_bond{{.youngs_modulus = 1e9, .tensile_strength = 1e6}}};
-    spec.material = sim.add_material({920.0, 1e9, 0.3});
-    spec.tool_material = spec.material;
-    const auto sp = floe::scene::build_specimen(sim, spec);
-    floe::scene::bond_specimen(sim, sp);
-    sim.set_time_step(0.5 * sim.critical_time_step());
-    return sim;
+    return floe_test::fast_specimen(
+        sim3{floe::sphere3d<double>{}, floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
+             floe::bond::parallel_bond{{.youngs_modulus = 1e9, .tensile_strength = 1e6}}},
+        floe::scene::test_kind::compression, 0.02);
 }
 
 /// Position, velocity, force, spin, torque and orientation of every sphere, by stable id.

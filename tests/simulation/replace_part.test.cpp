@@ -7,6 +7,8 @@
 
 #include <doctest/doctest.h>
 
+#include "../support/fast_specimen.hpp"
+
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -22,16 +24,10 @@ using sim_type = floe::simulation<model>;
 /// The bending beam at d = 10 mm, loaded fast, after 1500 steps: bonds loaded and broken,
 /// contacts with springs.
 sim_type loaded_beam() {
-    sim_type sim{floe::disk2d<double>{0.07}, floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
-                 floe::bond::parallel_bond{{.youngs_modulus = 1e9, .tensile_strength = 1e6}}};
-    floe::scene::specimen_spec spec;
-    spec.d = 0.01;
-    spec.speed = 2.0;
-    spec.material = sim.add_material({920.0, 1e9, 0.3});
-    spec.tool_material = spec.material;
-    const auto sp = floe::scene::build_specimen(sim, spec);
-    floe::scene::bond_specimen(sim, sp);
-    sim.set_time_step(0.5 * sim.critical_time_step());
+    sim_type sim = floe_test::fast_specimen(
+        sim_type{floe::disk2d<double>{0.07}, floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
+                 floe::bond::parallel_bond{{.youngs_modulus = 1e9, .tensile_strength = 1e6}}},
+        floe::scene::test_kind::bending, 0.01);
     sim.step(1500);
     return sim;
 }
