@@ -104,6 +104,7 @@ public:
         local_.keep_particles(plan_.local);
         breaks_seen_ = local_.breaks().size();
         local_.set_threads(1);
+        if constexpr (sim_type::has_fields) migrate_ = false; // their per-particle state does not move yet
         guard_every_ = local_.guard(); // run collectively in the step's hook instead
         local_.set_guard(0);
         restart_plan();
@@ -237,7 +238,20 @@ public:
     /// Cuts the parts again from the particles' current places and weights and moves each
     /// particle, bond and contact spring to the ranks that need them (collective; the file
     /// comment). The step's bits do not change.
+    /// Throws `floe::invalid_argument` on every rank for a model with fields (walls, water),
+    /// whose per-particle state does not move between ranks yet (docs/parallel.md).
     void redistribute() {
+        if constexpr (sim_type::has_fields)
+            throw invalid_argument("a model with fields (walls, water) is not cut again over the ranks yet: their "
+                                   "per-particle state does not move; give a margin that covers the run");
+        else
+            redistribute_parts();
+    }
+
+private:
+    void redistribute_parts()
+        requires(!sim_type::has_fields)
+    {
         const double t0 = MPI_Wtime();
         const auto& p = local_.particles();
         const auto& bs = local_.bonds();
@@ -317,6 +331,7 @@ public:
         redistribute_seconds_ += MPI_Wtime() - t0;
     }
 
+public:
     /// Numbers `fn(local index, out)` writes for each owned particle (K of them), gathered from
     /// every rank and put in stable-id order: on every rank, `out[id * K + k]` for the ids below
     /// the whole scene's id count (collective).
@@ -379,7 +394,19 @@ public:
     /// The whole scene as one process holds it now, on rank 0 (collective; the other ranks get
     /// their part back unchanged): its particles in stable-id order, every bond in the scene's
     /// bond order, the contacts' springs, the break log, the guard.
+    /// Throws `floe::invalid_argument` on every rank for a model with fields, as `redistribute`.
     [[nodiscard]] sim_type gather_whole() const {
+        if constexpr (sim_type::has_fields)
+            throw invalid_argument("a model with fields (walls, water) cannot be gathered from the ranks yet: their "
+                                   "per-particle state does not move");
+        else
+            return gather_parts();
+    }
+
+private:
+    [[nodiscard]] sim_type gather_parts() const
+        requires(!sim_type::has_fields)
+    {
         const auto& p = local_.particles();
         const auto& bs = local_.bonds();
         std::vector<piece> out;
@@ -406,6 +433,7 @@ public:
         return whole;
     }
 
+public:
     /// Writes the whole scene (`gather_whole`) and `extra` to `path` with `note`, as one process
     /// writes its checkpoint (io/checkpoint.hpp), from rank 0 (collective): the file resumes on
     /// any rank count (`load_distributed`) or in one process (`io::load_checkpoint`). A failure
