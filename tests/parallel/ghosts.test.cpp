@@ -96,6 +96,37 @@ TEST_SUITE("parallel") {
             }
     }
 
+    TEST_CASE("ghosts: the parts near a part's points hold every part that keeps one of them, and are fewer than all") {
+        std::mt19937 rng(11);
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        points<2> p;
+        for (int k = 0; k < 2000; ++k) {
+            for (std::size_t c = 0; c < 2; ++c) p.x[c].push_back(u(rng));
+            p.w.push_back(1);
+        }
+        const double reach = 0.05;
+        const auto part = floe::parallel::rcb_partition<2>(p.coords(), p.w, 16);
+        const auto ghosts = floe::parallel::ghost_sets<2>(p.coords(), part, reach);
+        std::size_t fewer = 0;
+        for (int q = 0; q < 16; ++q) {
+            points<2> mine; // the points of part q
+            for (std::size_t k = 0; k < p.size(); ++k)
+                if (part.part[k] == q)
+                    for (std::size_t c = 0; c < 2; ++c) mine.x[c].push_back(p.x[c][k]);
+            const auto near = floe::parallel::parts_near<2>(part.boxes, mine.coords(), reach);
+            CHECK(std::find(near.begin(), near.end(), q) != near.end());
+            for (int r = 0; r < 16; ++r) { // a part that keeps a point of q as a ghost is near q's points
+                bool keeps = false;
+                for (const std::uint32_t k : ghosts[std::size_t(r)]) keeps = keeps || part.part[k] == q;
+                if (keeps) CHECK(std::find(near.begin(), near.end(), r) != near.end());
+            }
+            fewer += near.size() < 16;
+        }
+        CHECK(fewer == 16); // on a 4 x 4 grid of boxes no part is near all the others
+        points<2> none;
+        CHECK(floe::parallel::parts_near<2>(part.boxes, none.coords(), reach).empty());
+    }
+
     TEST_CASE("ghosts: a bonded lattice in strips as narrow as the reach and at its corners") {
         const double d = 1.0;
         // 2D: a beam of two rows, 48 and 47 sites, in 48 strips about d wide, narrower than the

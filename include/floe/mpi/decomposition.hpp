@@ -96,7 +96,7 @@ public:
         const auto& p = local_.particles();
         std::vector<std::uint8_t> kept(p.size(), 0), owned(p.size(), 0);
         for (const std::uint32_t i : plan_.local) kept[i] = 1;
-        for (const std::uint32_t m : plan_.owned) owned[plan_.local[m]] = 1;
+        for (std::size_t m = 0; m < plan_.local.size(); ++m) owned[plan_.local[m]] = plan_.owner[m] == comm_.rank();
         const auto& bs = local_.bonds();
         for (std::size_t b = 0; b < bs.size(); ++b) // the bonds keep_particles keeps, and their places
             if (kept[bs.first()[b]] != 0 && kept[bs.second()[b]] != 0) bond_key_.push_back(b);
@@ -278,22 +278,31 @@ private:
         const auto part = rcb_partition<D>(comm_, xs, w, ranks);
         require_weights(part, comm_.sum(no));
         const double reach = parallel::ghost_reach(r_max, double(local_.skin()), longest) + plan_.margin;
-        // which ranks need each local particle (owned and ghosts: a bond's or pair's far end)
-        std::vector<std::uint8_t> need(nl * std::size_t(ranks));
+        // which ranks need each local particle (owned and ghosts: a bond's or pair's far end),
+        // among the ranks whose box is near this rank's particles at all
+        std::array<std::vector<double>, std::size_t(D)> xl;
+        std::array<std::span<const double>, std::size_t(D)> xls;
+        for (int c = 0; c < D; ++c) {
+            xl[std::size_t(c)].assign(p.x(c).begin(), p.x(c).end());
+            xls[std::size_t(c)] = xl[std::size_t(c)];
+        }
+        const std::vector<int> near = parallel::parts_near<D>(part.boxes, xls, reach);
+        const std::size_t nn = near.size();
+        std::vector<std::uint8_t> need(nl * nn); // by local particle, then by near rank
         for (std::size_t i = 0; i < nl; ++i) {
             const auto xi = position(p, i);
-            for (int q = 0; q < ranks; ++q)
-                need[i * std::size_t(ranks) + std::size_t(q)] = part.boxes[std::size_t(q)].distance(xi) <= reach;
+            for (std::size_t k = 0; k < nn; ++k)
+                need[i * nn + k] = part.boxes[std::size_t(near[k])].distance(xi) <= reach;
         }
-        const auto needs = [&](std::size_t i, int q) { return need[i * std::size_t(ranks) + std::size_t(q)] != 0; };
+        const auto needs = [&](std::size_t i, std::size_t k) { return need[i * nn + k] != 0; };
         std::vector<piece> out;
         for (int q = 0; q < ranks; ++q) out.emplace_back(empty_store());
         std::vector<std::vector<std::uint32_t>> rows(static_cast<std::size_t>(ranks));
         for (std::size_t m = 0; m < no; ++m)
-            for (int q = 0; q < ranks; ++q)
-                if (needs(plan_.owned[m], q)) {
-                    rows[std::size_t(q)].push_back(plan_.owned[m]);
-                    out[std::size_t(q)].owner.push_back(part.part[m]);
+            for (std::size_t k = 0; k < nn; ++k)
+                if (needs(plan_.owned[m], k)) {
+                    rows[std::size_t(near[k])].push_back(plan_.owned[m]);
+                    out[std::size_t(near[k])].owner.push_back(part.part[m]);
                 }
         for (int q = 0; q < ranks; ++q) out[std::size_t(q)].particles.append(p, rows[std::size_t(q)]);
         // the bonds this rank answers for (first particle owned): intact ones to every rank that
@@ -301,9 +310,13 @@ private:
         for (std::size_t b = 0; b < bs.size(); ++b) {
             const std::uint32_t i = bs.first()[b], j = bs.second()[b];
             if (slot[i] == none) continue;
-            for (int q = 0; q < ranks; ++q)
-                if (bs.alive()[b] != 0 ? needs(i, q) && needs(j, q) : q == part.part[slot[i]])
-                    out[std::size_t(q)].bonds.push(bs, b, bond_key_[b], p.ids()[i], p.ids()[j]);
+            if (bs.alive()[b] == 0) {
+                out[std::size_t(part.part[slot[i]])].bonds.push(bs, b, bond_key_[b], p.ids()[i], p.ids()[j]);
+                continue;
+            }
+            for (std::size_t k = 0; k < nn; ++k)
+                if (needs(i, k) && needs(j, k))
+                    out[std::size_t(near[k])].bonds.push(bs, b, bond_key_[b], p.ids()[i], p.ids()[j]);
         }
         for (std::size_t k = 0; k < detached_.size(); ++k)
             out[std::size_t(part.part[slot[p.index_of(detached_.a[k])]])].bonds.push(detached_, k);
@@ -311,8 +324,8 @@ private:
         local_.contact_springs().for_each([&](particle_id a, particle_id b, const auto& xi) {
             const std::size_t ia = p.index_of(a), ib = p.index_of(b);
             if (slot[ia] == none) return;
-            for (int q = 0; q < ranks; ++q)
-                if (needs(ia, q) && needs(ib, q)) out[std::size_t(q)].push_spring(a, b, xi);
+            for (std::size_t k = 0; k < nn; ++k)
+                if (needs(ia, k) && needs(ib, k)) out[std::size_t(near[k])].push_spring(a, b, xi);
         });
         // the breaks seen so far stay with the rank that logs them
         for (std::size_t k = breaks_seen_; k < local_.breaks().size(); ++k) {
@@ -521,6 +534,14 @@ private:
         plan_.send.assign(std::size_t(ranks), {});
         plan_.recv.assign(std::size_t(ranks), {});
         origin_.clear();
+        std::array<std::vector<double>, std::size_t(D)> x;
+        std::array<std::span<const double>, std::size_t(D)> xs;
+        for (int c = 0; c < D; ++c) {
+            for (std::size_t i = 0; i < p.size(); ++i)
+                if (plan_.owner[i] == me) x[std::size_t(c)].push_back(double(p.x(c)[i]));
+            xs[std::size_t(c)] = x[std::size_t(c)];
+        }
+        const std::vector<int> near = parallel::parts_near<D>(plan_.boxes, xs, plan_.reach); // of the owned
         for (std::size_t i = 0; i < p.size(); ++i) {
             const int q = plan_.owner[i];
             if (q != me) {
@@ -531,7 +552,7 @@ private:
             plan_.is_owned[i] = 1;
             const auto xi = position(p, i);
             for (int c = 0; c < D; ++c) origin_.push_back(xi[std::size_t(c)]);
-            for (int r = 0; r < ranks; ++r)
+            for (const int r : near)
                 if (r != me && plan_.boxes[std::size_t(r)].distance(xi) <= plan_.reach)
                     plan_.send[std::size_t(r)].push_back(std::uint32_t(i));
         }
@@ -638,10 +659,7 @@ private:
             if (part.part[i] == me) keep.push_back(std::uint32_t(i));
         keep.insert(keep.end(), ghosts[std::size_t(me)].begin(), ghosts[std::size_t(me)].end());
         std::sort(keep.begin(), keep.end());
-        for (const std::uint32_t i : keep) {
-            out.owner.push_back(part.part[i]);
-            if (part.part[i] == me) out.owned.push_back(std::uint32_t(out.owner.size() - 1));
-        }
+        for (const std::uint32_t i : keep) out.owner.push_back(part.part[i]); // owned, send, recv: restart_plan
         out.local = std::move(keep);
         return out;
     }

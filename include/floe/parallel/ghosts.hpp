@@ -21,6 +21,7 @@
 #include <floe/core/error.hpp>
 #include <floe/parallel/rcb.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -55,6 +56,32 @@ template <int D>
         for (std::size_t c = 0; c < std::size_t(D); ++c) xk[c] = x[c][k];
         for (std::size_t q = 0; q < p.boxes.size(); ++q)
             if (int(q) != p.part[k] && p.boxes[q].distance(xk) <= reach) out[q].push_back(static_cast<std::uint32_t>(k));
+    }
+    return out;
+}
+
+/// The parts whose box lies within `reach` of the bounding box of the points x[c][k] (none for no
+/// points), in increasing order: the only parts that can need one of the points as an owned
+/// particle or a ghost, so a rank tests its particles against these boxes alone instead of
+/// every rank's.
+template <int D>
+[[nodiscard]] std::vector<int> parts_near(const std::vector<box<D>>& boxes,
+                                          const std::array<std::span<const double>, std::size_t(D)>& x, double reach) {
+    std::vector<int> out;
+    if (x[0].empty()) return out;
+    std::array<double, std::size_t(D)> lo, hi;
+    for (std::size_t c = 0; c < std::size_t(D); ++c) {
+        const auto [a, b] = std::minmax_element(x[c].begin(), x[c].end());
+        lo[c] = *a;
+        hi[c] = *b;
+    }
+    for (std::size_t q = 0; q < boxes.size(); ++q) {
+        double d2 = 0.0; // box to box: the gap along each axis
+        for (std::size_t c = 0; c < std::size_t(D); ++c) {
+            const double gap = std::max({boxes[q].lo[c] - hi[c], 0.0, lo[c] - boxes[q].hi[c]});
+            d2 += gap * gap;
+        }
+        if (std::sqrt(d2) <= reach) out.push_back(int(q));
     }
     return out;
 }
