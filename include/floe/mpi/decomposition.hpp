@@ -45,6 +45,7 @@
 #include <floe/core/error.hpp>
 #include <floe/io/checkpoint.hpp>
 #include <floe/mpi/communicator.hpp>
+#include <floe/mpi/halo.hpp>
 #include <floe/mpi/parts.hpp>
 #include <floe/mpi/rcb.hpp>
 #include <floe/parallel/ghosts.hpp>
@@ -81,7 +82,7 @@ public:
     static constexpr int R = dimension::rot_dim;
     static constexpr int Q = dimension::orient_dim;
     /// Numbers a ghost receives each step: position, velocity, spin, orientation.
-    static constexpr int ghost_width = 2 * D + R + Q;
+    static constexpr int ghost_width = halo<store_type>::width;
 
     /// Cuts `whole` (the same scene on every rank of `comm`, as built or as read from a
     /// checkpoint, its particles in increasing stable id) into one part per rank and keeps this
@@ -123,22 +124,14 @@ public:
     [[nodiscard]] double reach() const noexcept { return plan_.reach; }
     /// Ghosts this rank keeps, and the numbers it sends and receives each step.
     [[nodiscard]] std::size_t ghost_count() const noexcept { return local_.particles().size() - plan_.owned.size(); }
-    [[nodiscard]] std::size_t values_sent_per_step() const noexcept {
-        std::size_t n = 0;
-        for (const auto& s : plan_.send) n += s.size() * std::size_t(ghost_width);
-        return n;
-    }
+    [[nodiscard]] std::size_t values_sent_per_step() const noexcept { return halo_.values_sent(); }
 
     /// Wall seconds this rank spent in the ghost exchange so far (packing, messages, waiting,
     /// unpacking), and the exchanges done.
-    [[nodiscard]] double exchange_seconds() const noexcept { return exchange_seconds_; }
-    [[nodiscard]] std::uint64_t exchanges() const noexcept { return exchanges_; }
+    [[nodiscard]] double exchange_seconds() const noexcept { return halo_.seconds(); }
+    [[nodiscard]] std::uint64_t exchanges() const noexcept { return halo_.exchanges(); }
     /// Messages this rank sends a step.
-    [[nodiscard]] std::size_t messages_per_step() const noexcept {
-        std::size_t n = 0;
-        for (const auto& q : plan_.send) n += !q.empty();
-        return n;
-    }
+    [[nodiscard]] std::size_t messages_per_step() const noexcept { return halo_.messages(); }
     /// Cuts made after the set-up (`redistribute`), the wall seconds this rank spent in them, and
     /// the bytes it sent in them.
     [[nodiscard]] std::uint64_t redistributions() const noexcept { return redistributions_; }
@@ -198,7 +191,7 @@ public:
     /// trips on one, every rank throws the same `floe::simulation_error`.
     void step(std::size_t n = 1) {
         const auto between = [this](store_type& p) {
-            exchange(p);
+            halo_.exchange(comm_, p);
             check_margin(p);
             if (guard_every_ != 0 && (local_.step_count() + 1) % guard_every_ == 0) check();
         };
@@ -476,8 +469,6 @@ private:
         std::vector<std::uint32_t> owned;             // local indices of the owned ones
         std::vector<std::uint8_t> is_owned;           // by local index
         std::vector<int> owner;                       // by local index
-        std::vector<std::vector<std::uint32_t>> send; // by rank: owned local indices it keeps as ghosts
-        std::vector<std::vector<std::uint32_t>> recv; // by rank: local indices of its particles here
         std::vector<parallel::box<D>> boxes;
         double reach = 0.0;
         double margin = 0.0;
@@ -531,8 +522,7 @@ private:
         const int ranks = comm_.size(), me = comm_.rank();
         plan_.owned.clear();
         plan_.is_owned.assign(p.size(), 0);
-        plan_.send.assign(std::size_t(ranks), {});
-        plan_.recv.assign(std::size_t(ranks), {});
+        std::vector<std::vector<std::uint32_t>> send(static_cast<std::size_t>(ranks)), recv(static_cast<std::size_t>(ranks));
         origin_.clear();
         std::array<std::vector<double>, std::size_t(D)> x;
         std::array<std::span<const double>, std::size_t(D)> xs;
@@ -545,7 +535,7 @@ private:
         for (std::size_t i = 0; i < p.size(); ++i) {
             const int q = plan_.owner[i];
             if (q != me) {
-                plan_.recv[std::size_t(q)].push_back(std::uint32_t(i));
+                recv[std::size_t(q)].push_back(std::uint32_t(i));
                 continue;
             }
             plan_.owned.push_back(std::uint32_t(i));
@@ -554,14 +544,9 @@ private:
             for (int c = 0; c < D; ++c) origin_.push_back(xi[std::size_t(c)]);
             for (const int r : near)
                 if (r != me && plan_.boxes[std::size_t(r)].distance(xi) <= plan_.reach)
-                    plan_.send[std::size_t(r)].push_back(std::uint32_t(i));
+                    send[std::size_t(r)].push_back(std::uint32_t(i));
         }
-        send_buf_.clear();
-        recv_buf_.clear();
-        for (std::size_t q = 0; q < plan_.send.size(); ++q) {
-            send_buf_.emplace_back(plan_.send[q].size() * std::size_t(ghost_width));
-            recv_buf_.emplace_back(plan_.recv[q].size() * std::size_t(ghost_width));
-        }
+        halo_.reset(std::move(send), std::move(recv));
         plan_.local.clear();
     }
 
@@ -664,50 +649,6 @@ private:
         return out;
     }
 
-    /// The ghosts' state from their owners (see the file comment).
-    void exchange(store_type& p) {
-        const double t0 = MPI_Wtime();
-        const auto pack = [&](std::size_t i, double* out) {
-            int k = 0;
-            for (int c = 0; c < D; ++c) out[k++] = double(p.x(c)[i]);
-            for (int c = 0; c < D; ++c) out[k++] = double(p.v(c)[i]);
-            for (int c = 0; c < R; ++c) out[k++] = double(p.omega(c)[i]);
-            for (int c = 0; c < Q; ++c) out[k++] = double(p.orientation(c)[i]);
-        };
-        const auto unpack = [&](std::size_t i, const double* in) {
-            int k = 0;
-            for (int c = 0; c < D; ++c) p.x(c)[i] = scalar(in[k++]);
-            for (int c = 0; c < D; ++c) p.v(c)[i] = scalar(in[k++]);
-            for (int c = 0; c < R; ++c) p.omega(c)[i] = scalar(in[k++]);
-            for (int c = 0; c < Q; ++c) p.orientation(c)[i] = scalar(in[k++]);
-        };
-        std::vector<MPI_Request> requests;
-        requests.reserve(2 * plan_.send.size());
-        constexpr int tag = 71;
-        for (std::size_t q = 0; q < plan_.recv.size(); ++q) {
-            if (plan_.recv[q].empty()) continue;
-            requests.emplace_back();
-            detail::check(MPI_Irecv(recv_buf_[q].data(), int(recv_buf_[q].size()), MPI_DOUBLE, int(q), tag,
-                                    comm_.handle(), &requests.back()),
-                          "MPI_Irecv (ghosts)");
-        }
-        for (std::size_t q = 0; q < plan_.send.size(); ++q) {
-            if (plan_.send[q].empty()) continue;
-            for (std::size_t m = 0; m < plan_.send[q].size(); ++m)
-                pack(plan_.send[q][m], send_buf_[q].data() + m * std::size_t(ghost_width));
-            requests.emplace_back();
-            detail::check(MPI_Isend(send_buf_[q].data(), int(send_buf_[q].size()), MPI_DOUBLE, int(q), tag,
-                                    comm_.handle(), &requests.back()),
-                          "MPI_Isend (ghosts)");
-        }
-        detail::check(MPI_Waitall(int(requests.size()), requests.data(), MPI_STATUSES_IGNORE), "MPI_Waitall (ghosts)");
-        for (std::size_t q = 0; q < plan_.recv.size(); ++q)
-            for (std::size_t m = 0; m < plan_.recv[q].size(); ++m)
-                unpack(plan_.recv[q][m], recv_buf_[q].data() + m * std::size_t(ghost_width));
-        exchange_seconds_ += MPI_Wtime() - t0;
-        ++exchanges_;
-    }
-
     /// Every rank stops with the same error when a particle anywhere has moved more than half the
     /// margin since the last cut; with migration on, a particle that has moved a quarter of it
     /// makes the next cut due (after this step).
@@ -772,9 +713,7 @@ private:
     mutable std::uint64_t redistribute_bytes_ = 0; // counted by every exchange of parts
     double redistribute_seconds_ = 0.0;
     std::size_t guard_every_ = 0;
-    double exchange_seconds_ = 0.0;
-    std::uint64_t exchanges_ = 0;
-    std::vector<std::vector<double>> send_buf_, recv_buf_;
+    halo<store_type> halo_;
 };
 
 /// Reads the checkpoint at `path` (written by `distributed_simulation::save_checkpoint` on any
