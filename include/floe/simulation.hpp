@@ -235,10 +235,34 @@ public:
     /// `breaks`; the time, the laws and the settings stay. How a rank takes its new part of a
     /// scene when particles move between ranks (mpi/decomposition.hpp). Throws
     /// `floe::invalid_argument` for a bond whose particles are out of range or not increasing.
-    /// Not with fields or the energy ledger (their per-particle state does not move yet).
+    /// Not with the energy ledger (a part's ledger would not balance).
     void replace_part(store_type particles, bond_store_type bonds, const sim::spring_carry<scalar, history_size>& springs,
                       std::vector<bond::break_record> breaks)
         requires(!tracks_energy && !has_fields)
+    {
+        replace_rows(std::move(particles), std::move(bonds), springs, std::move(breaks));
+    }
+    /// The same for a model with fields: `fields` holds the fields' per-particle state of
+    /// `particles`, row for row (sim/fields.hpp, `append`); the fields' own settings stay.
+    void replace_part(store_type particles, bond_store_type bonds, const sim::spring_carry<scalar, history_size>& springs,
+                      std::vector<bond::break_record> breaks, const field_set& fields)
+        requires(!tracks_energy && has_fields)
+    {
+        replace_rows(std::move(particles), std::move(bonds), springs, std::move(breaks));
+        const std::size_t n = store_.size();
+        std::vector<std::uint32_t> all(n);
+        for (std::size_t i = 0; i < n; ++i) all[i] = static_cast<std::uint32_t>(i);
+        fields_.select({});
+        fields_.append(fields, all);
+    }
+    /// The model's fields together: what a part of a distributed scene moves with its particles
+    /// (`replace_part`).
+    [[nodiscard]] const field_set& fields() const noexcept { return fields_; }
+
+private:
+    void replace_rows(store_type particles, bond_store_type bonds, const sim::spring_carry<scalar, history_size>& springs,
+                      std::vector<bond::break_record> breaks)
+        requires(!tracks_energy)
     {
         for (std::size_t b = 0; b < bonds.size(); ++b)
             if (!(bonds.first()[b] < bonds.second()[b] && bonds.second()[b] < particles.size()))
@@ -252,6 +276,7 @@ public:
         relist(springs);
     }
 
+public:
     // --- threads (sim/thread_scheduler.hpp) --------------------------------------------
     /// Threads for the step (default 1; 0: as many as the scene gains from, see
     /// `auto_work_per_thread`). Results do not depend on the count. Throws
@@ -397,6 +422,13 @@ private:
     }
 
     void compute_forces(scalar h) {
+        no_hook none;
+        compute_forces(h, none);
+    }
+    /// The forces; the fields' totals summed by the step hook's `field_sum()` where it has one
+    /// (a distributed step's order over the ranks, concepts/field.hpp).
+    template <class Hook>
+    void compute_forces(scalar h, Hook& hook) {
         store_.clear_forces();
         if constexpr (has_fields) fields_.prepare(store_, evaluation_time(h));
         if constexpr (tracks_energy) ledger_.use_threads(1);
@@ -420,7 +452,10 @@ private:
         }
         gravity_.apply(store_);
         finish_forces(0, store_.size(), h, tracks_energy ? &ledger_.part(0) : nullptr);
-        if constexpr (has_fields) fields_.commit(store_);
+        if constexpr (has_fields) {
+            if constexpr (requires { hook.field_sum(); }) fields_.commit(store_, hook.field_sum());
+            else fields_.commit(store_);
+        }
         if constexpr (tracks_energy) ledger_.account(double(h));
         forces_valid_ = true;
     }
@@ -451,11 +486,11 @@ private:
         if constexpr (std::is_same_v<std::remove_cvref_t<Between>, no_hook>)
             if (const unsigned team = threads(); team > 1) return scheduler_.step(*this, n, h, team);
 #endif
-        if (!forces_valid_) compute_forces(scalar(0));
+        if (!forces_valid_) compute_forces(scalar(0), between);
         for (std::size_t s = 0; s < n; ++s) {
             integrator::before_force(store_, h);
             between(store_);
-            compute_forces(h);
+            compute_forces(h, between);
             integrator::after_force(store_, h);
             clock_.set_step(clock_.steps + 1);
         }

@@ -131,3 +131,123 @@ TEST_CASE("particle_store append: ids kept, and refusals") {
     CHECK_THROWS_WITH_AS(sim.replace_part(std::move(copy), bad, {}, {}), doctest::Contains("not in increasing order"),
                          floe::invalid_argument);
 }
+
+namespace {
+
+using hertz = floe::contact::hertz;
+using walls = floe::field::walls<hertz>;
+using field_model = floe::model<floe::disk2d<double>, hertz, floe::bond::no_bond, floe::integrate::velocity_verlet,
+                                floe::field::water, walls>;
+using field_sim = floe::simulation<field_model>;
+
+/// 400 disks in water sliding down a 45 degree slope and settling on a sea bed, after 3000
+/// steps: wall contacts with friction springs on both walls.
+field_sim settled_in_water() {
+    field_sim sim{floe::disk2d<double>{0.07}, hertz{{.restitution = 0.5, .friction = 0.3}}, floe::bond::no_bond{}};
+    const auto m = sim.add_material({920.0, 1e8, 0.3});
+    for (int k = 0; k < 400; ++k) {
+        const double jitter = 0.002 * std::sin(1.7 * k);
+        sim.add_particle({.position = {0.025 * (k % 40) + jitter, 0.025 * (k / 40) - 0.1},
+                          .velocity = {0.3 + 0.1 * std::cos(2.3 * k), 0.1 * std::sin(3.1 * k)},
+                          .radius = 0.01,
+                          .material = m});
+    }
+    sim.set_gravity({0.0, -9.81});
+    auto& ws = sim.field<walls>();
+    ws.set_law(hertz{{.restitution = 0.5, .friction = 0.2}});
+    floe::field::rigid_wall slope, bed;
+    slope.point = {0.99, -0.1, 0.0};
+    slope.normal = {-1.0, 1.0, 0.0};
+    slope.material = {920.0, 1e8, 0.3};
+    bed.point = {0.0, -0.1098, 0.0}; // the lowest row rests on it
+    bed.normal = {0.0, 1.0, 0.0};
+    bed.material = slope.material;
+    ws.add(slope);
+    ws.add(bed);
+    sim.field<floe::field::water>() = floe::field::water(floe::field::water::parameters{});
+    sim.set_time_step(0.3 * sim.critical_time_step());
+    sim.step(3000);
+    return sim;
+}
+
+std::size_t differing_fields(const field_sim& a, const field_sim& b) {
+    const auto same = [](double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; };
+    std::size_t n = 0;
+    for (std::size_t w = 0; w < 2; ++w) {
+        const auto &la = a.field<walls>().load(w), &lb = b.field<walls>().load(w);
+        const auto &sa = a.field<walls>().statistics(w), &sb = b.field<walls>().statistics(w);
+        n += la.contacts != lb.contacts;
+        for (std::size_t k = 0; k < 3; ++k)
+            n += !same(la.force[k], lb.force[k]) + !same(la.moment[k], lb.moment[k]) + !same(sa.peak[k], sb.peak[k]) +
+                 !same(sa.sum[k], sb.sum[k]);
+    }
+    const auto& p = a.particles();
+    const auto& q = b.particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (int c = 0; c < 2; ++c) n += !same(p.x(c)[i], q.x(c)[i]) + !same(p.v(c)[i], q.v(c)[i]);
+    return n;
+}
+
+} // namespace
+
+TEST_CASE("replace_part: the walls' and the water's state taken apart with the rows and put together again steps on to the bit") {
+    field_sim whole = settled_in_water();
+    MESSAGE("wall contacts: " << whole.field<walls>().load(0).contacts << " on the slope, "
+                              << whole.field<walls>().load(1).contacts << " on the bed; dt " << whole.time_step());
+    REQUIRE(whole.field<walls>().load(0).contacts > 0);
+    REQUIRE(whole.field<walls>().load(1).contacts > 10);
+    field_sim reference = whole;
+    reference.step(2000);
+
+    // two pieces (odd ids, then even ones), rows and field state together, then in id order
+    const auto& p = whole.particles();
+    std::vector<std::uint32_t> odd, even;
+    for (std::uint32_t i = 0; i < p.size(); ++i) (p.ids()[i] % 2 ? odd : even).push_back(i);
+    const auto no_rows = [&] {
+        field_sim::store_type e(p.dimension());
+        for (const auto& m : p.materials()) e.add_material(m);
+        return e;
+    };
+    field_sim::store_type a = no_rows(), b = no_rows(), joined = no_rows();
+    auto fa = whole.fields().empty_like(), fb = fa, fj = fa;
+    a.append(p, odd);
+    fa.append(whole.fields(), odd);
+    b.append(p, even);
+    fb.append(whole.fields(), even);
+    std::vector<std::uint32_t> all_a(a.size()), all_b(b.size());
+    std::iota(all_a.begin(), all_a.end(), 0u);
+    std::iota(all_b.begin(), all_b.end(), 0u);
+    joined.append(a, all_a);
+    fj.append(fa, all_a);
+    joined.append(b, all_b);
+    fj.append(fb, all_b);
+    std::vector<std::uint32_t> order(joined.size());
+    std::iota(order.begin(), order.end(), 0u);
+    std::sort(order.begin(), order.end(), [&](std::uint32_t u, std::uint32_t v) { return joined.ids()[u] < joined.ids()[v]; });
+    joined.select(order);
+    fj.select(order);
+
+    field_sim rebuilt = whole;
+    field_sim::store_type copy = joined;
+    rebuilt.replace_part(std::move(joined), {}, whole.contact_springs(), {}, fj);
+    rebuilt.step(2000);
+    CHECK(differing_fields(rebuilt, reference) == 0);
+
+    // without the fields' state the wall contacts start again from zero, and the bits differ
+    field_sim stateless = whole;
+    stateless.replace_part(std::move(copy), {}, whole.contact_springs(), {}, whole.fields().empty_like());
+    stateless.step(2000);
+    CHECK(differing_fields(stateless, reference) > 0);
+}
+
+TEST_CASE("fields: rows out of range and other walls are refused") {
+    field_sim sim = settled_in_water();
+    auto rows = sim.fields().empty_like();
+    const std::vector<std::uint32_t> past{400};
+    CHECK_THROWS_WITH_AS(rows.append(sim.fields(), past), doctest::Contains("out of range"), floe::invalid_argument);
+    field_sim other = sim;
+    other.field<walls>().add(other.field<walls>().wall(0));
+    const std::vector<std::uint32_t> first{0};
+    auto theirs = other.fields().empty_like();
+    CHECK_THROWS_WITH_AS(theirs.append(sim.fields(), first), doctest::Contains("other walls"), floe::invalid_argument);
+}

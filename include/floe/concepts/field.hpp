@@ -23,6 +23,24 @@
 ///
 /// `apply` and `finish` must write only the forces and per-particle state of their range, and
 /// read nothing another range writes: then the results are the same bits for any thread count.
+///
+/// Totals over the particles. A field whose `commit` sums per-particle terms (a structure's
+/// load) takes the sum as a second argument, `commit(particles, sum)`, and hands it rows of
+/// (group, stable id, `width` values), one per counted particle (`sum.counts(i)`), in particle
+/// order within each group; `sum.total(groups, width, rows, totals, counts)` adds them up. In
+/// one process (`particle_order_sum`, what `commit(particles)` uses) every particle counts and
+/// the rows are added in the order given. A rank's part of a distributed scene
+/// (mpi/decomposition.hpp) counts the particles it owns, its ghosts' terms being another rank's,
+/// and adds every rank's rows in increasing stable id within each group: the bits of one process
+/// whose particles are in stable-id order.
+///
+/// Parts of a scene. A field that keeps per-particle state (it has `permute`) has two more
+/// members, templated on the dimension, so that the state follows its particles when a scene is
+/// cut into parts or particles move between them (particle_store::select and append):
+///
+///   f.template select<Dim>(keep)          keeps the rows keep[new] = old (any order)
+///   f.template append<Dim>(from, rows)    appends the rows `rows` of `from`, a copy of this
+///                                         field with other particles (the same walls, water)
 #pragma once
 
 #include <floe/concepts/dimension.hpp>
@@ -39,6 +57,24 @@ namespace floe {
 struct field_tally {
     double dissipated = 0.0; ///< J taken out of the particles' motion over the step (drag, dashpots, slip)
     double power_in = 0.0;   ///< W put into the scene by moving bodies at this evaluation
+};
+
+/// The sum of a field's per-particle terms in one process: every particle counts, the rows are
+/// added in the order given (see the file comment). `rows`: (group, stable id, `width` values)
+/// each; `totals`: groups x width, `counts`: groups, both overwritten.
+struct particle_order_sum {
+    [[nodiscard]] static constexpr bool counts(std::size_t) noexcept { return true; }
+    static void total(std::size_t groups, std::size_t width, std::span<const double> rows, std::span<double> totals,
+                      std::span<std::uint64_t> counts) noexcept {
+        for (std::size_t k = 0; k < groups * width; ++k) totals[k] = 0.0;
+        for (std::size_t g = 0; g < groups; ++g) counts[g] = 0;
+        const std::size_t w = width + 2;
+        for (std::size_t r = 0; r + w <= rows.size(); r += w) {
+            const auto g = static_cast<std::size_t>(rows[r]);
+            ++counts[g];
+            for (std::size_t k = 0; k < width; ++k) totals[g * width + k] += rows[r + 2 + k];
+        }
+    }
 };
 
 /// What a field's `apply` and `finish` see (see the file comment).
@@ -65,8 +101,9 @@ concept Field =
         // optional, with their defaults in sim/fields.hpp:
         //   f.prepare(p, time)   nothing
         //   f.finish(ctx)        nothing
-        //   f.commit(p)          nothing
+        //   f.commit(p, sum)     nothing; or f.commit(p), its totals summed in one process only
         //   f.permute(order)     nothing (a field without per-particle state); order[new] = old
+        //   f.select<Dim>(keep), f.append<Dim>(from, rows): with permute (see the file comment)
         //   cf.energy(p, g)      0: the energy the field stores under gravity g, J (buoyancy
         //                        potential, wall springs)
         //   f.serialize(ar)      the bytes of a trivially copyable field

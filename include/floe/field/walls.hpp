@@ -23,8 +23,9 @@
 /// law's history, cleared when they part.
 ///
 /// Loads: each evaluation the force and moment on each wall are summed over its contacts in
-/// particle order (the same bits for any thread count): F_w = sum of F, M_w = sum of (x_c -
-/// p_w) x F + C about the wall's current point p_w (2D: the z moment). Running statistics from
+/// particle order (the same bits for any thread count; over a distributed scene's ranks in
+/// stable-id order, concepts/field.hpp): F_w = sum of F, M_w = sum of (x_c - p_w) x F + C about
+/// the wall's current point p_w (2D: the z moment). Running statistics from
 /// the last `reset_statistics`: the peak and the mean of each component.
 ///
 /// Energy ledger: the law's normal and history-spring energy of the wall contacts is stored;
@@ -331,23 +332,34 @@ public:
         }
     }
 
-    /// The loads on the walls, summed in particle order, and their statistics.
-    template <class Dim>
-    void commit(const particle_store<Dim>&) {
+    /// The loads on the walls, summed by `sum` (concepts/field.hpp: in particle order in one
+    /// process, in stable-id order over a distributed scene's ranks), and their statistics.
+    template <class Dim, class Sum>
+    void commit(const particle_store<Dim>& p, Sum& sum) {
         constexpr int D = Dim::dim, R = Dim::rot_dim, M = D == 2 ? 1 : 3;
         constexpr int H = contact::history_size_of<Law, D, R>;
-        for (std::size_t w = 0; w < walls_.size(); ++w) {
-            wall_load l;
+        constexpr std::size_t K = std::size_t(D + M);
+        const std::size_t nw = walls_.size();
+        rows_.clear();
+        for (std::size_t w = 0; w < nw; ++w)
             for (std::size_t i = 0; i < n_; ++i) {
                 const double* st = state_.data() + (w * n_ + i) * stride_;
-                if (st[stride_ - 1] == 0.0) continue;
-                ++l.contacts;
-                for (int k = 0; k < D; ++k) l.force[std::size_t(k)] += st[H + k];
-                const double* moment = st + H + D + R + 1;
-                if constexpr (M == 1) l.moment[2] += moment[0];
-                else
-                    for (int k = 0; k < 3; ++k) l.moment[std::size_t(k)] += moment[k];
+                if (st[stride_ - 1] == 0.0 || !sum.counts(i)) continue;
+                rows_.push_back(double(w));
+                rows_.push_back(double(p.ids()[i]));
+                rows_.insert(rows_.end(), st + H, st + H + D);                    // the force
+                rows_.insert(rows_.end(), st + H + D + R + 1, st + H + D + R + 1 + M); // the moment
             }
+        totals_.resize(nw * K);
+        counts_.resize(nw);
+        sum.total(nw, K, rows_, totals_, counts_);
+        for (std::size_t w = 0; w < nw; ++w) {
+            wall_load l;
+            l.contacts = std::size_t(counts_[w]);
+            for (int k = 0; k < D; ++k) l.force[std::size_t(k)] = totals_[w * K + std::size_t(k)];
+            if constexpr (M == 1) l.moment[2] = totals_[w * K + std::size_t(D)];
+            else
+                for (int k = 0; k < 3; ++k) l.moment[std::size_t(k)] = totals_[w * K + std::size_t(D + k)];
             loads_[w] = l;
             auto& s = stats_[w];
             for (std::size_t k = 0; k < 3; ++k) {
@@ -357,6 +369,13 @@ public:
             }
             ++s.evaluations;
         }
+    }
+
+    /// The same in one process (`particle_order_sum`).
+    template <class Dim>
+    void commit(const particle_store<Dim>& p) {
+        particle_order_sum sum;
+        commit(p, sum);
     }
 
     /// The energy stored in the wall contacts at the last evaluation, J.
@@ -378,6 +397,53 @@ public:
                 std::copy_n(old.data() + (w * n_ + order[i]) * stride_, stride_, state_.data() + (w * n_ + i) * stride_);
     }
 
+    /// Keeps the particles' rows keep[new] = old (concepts/field.hpp, "Parts of a scene").
+    template <class Dim>
+    void select(std::span<const std::uint32_t> keep) {
+        if (!state_.empty()) {
+            for (const std::uint32_t i : keep)
+                if (i >= n_) throw invalid_argument("walls: particle row " + std::to_string(i) + " is out of range");
+            std::vector<double> out(walls_.size() * keep.size() * stride_);
+            for (std::size_t w = 0; w < walls_.size(); ++w)
+                for (std::size_t m = 0; m < keep.size(); ++m)
+                    std::copy_n(state_.data() + (w * n_ + keep[m]) * stride_, stride_,
+                                out.data() + (w * keep.size() + m) * stride_);
+            state_ = std::move(out);
+        }
+        n_ = keep.size();
+    }
+    /// Appends the rows `rows` of `from`, the same walls over other particles. An empty state
+    /// (before the first evaluation) is all zeros. Throws `floe::invalid_argument` when `from`
+    /// has other walls or a row is out of its range.
+    template <class Dim>
+    void append(const walls& from, std::span<const std::uint32_t> rows) {
+        constexpr int D = Dim::dim, R = Dim::rot_dim;
+        const std::size_t stride = std::size_t(contact::history_size_of<Law, D, R> + D + R + 1 + (D == 2 ? 1 : 3) + 1);
+        const std::size_t nw = walls_.size();
+        if (from.walls_.size() != nw) throw invalid_argument("walls: append from a field with other walls");
+        if (!from.state_.empty() && from.stride_ != stride) throw invalid_argument("walls: append from another model's walls");
+        if (!from.state_.empty())
+            for (const std::uint32_t i : rows)
+                if (i >= from.n_) throw invalid_argument("walls: particle row " + std::to_string(i) + " is out of range");
+        if (state_.empty() && from.state_.empty()) {
+            n_ += rows.size();
+            return;
+        }
+        if (state_.empty()) state_.assign(nw * n_ * stride, 0.0);
+        const std::size_t n = n_ + rows.size();
+        std::vector<double> out(nw * n * stride, 0.0);
+        for (std::size_t w = 0; w < nw; ++w) {
+            std::copy_n(state_.data() + w * n_ * stride, n_ * stride, out.data() + w * n * stride);
+            if (from.state_.empty()) continue;
+            for (std::size_t m = 0; m < rows.size(); ++m)
+                std::copy_n(from.state_.data() + (w * from.n_ + rows[m]) * stride, stride,
+                            out.data() + (w * n + n_ + m) * stride);
+        }
+        state_ = std::move(out);
+        stride_ = stride;
+        n_ = n;
+    }
+
     /// For checkpoints (io/checkpoint.hpp), in this order.
     template <class Archive>
     void serialize(Archive& ar) {
@@ -397,6 +463,9 @@ private:
     std::vector<std::array<double, 3>> now_;
     std::vector<pair_moduli<double>> moduli_;
     std::size_t materials_ = 0;
+    // scratch of `commit`: the contacts' rows, the totals and the contacts of each wall
+    std::vector<double> rows_, totals_;
+    std::vector<std::uint64_t> counts_;
 };
 
 } // namespace floe::field

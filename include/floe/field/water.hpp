@@ -36,11 +36,13 @@
 #include <floe/field/submerged.hpp>
 #include <floe/store/particle_store.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace floe::field {
@@ -92,6 +94,7 @@ public:
 
     template <class Dim>
     void prepare(const particle_store<Dim>& p, double) {
+        n_ = p.size();
         const std::size_t n = p.size() * std::size_t(Dim::dim + Dim::rot_dim);
         if (last_.size() != n) last_.assign(n, 0.0);
         if (p_.added_mass > 0.0 && volume_.size() != p.size()) volume_.assign(p.size(), 0.0);
@@ -191,6 +194,47 @@ public:
         }
     }
 
+    /// Keeps the particles' rows keep[new] = old (concepts/field.hpp, "Parts of a scene").
+    template <class Dim>
+    void select(std::span<const std::uint32_t> keep) {
+        constexpr std::size_t w = std::size_t(Dim::dim + Dim::rot_dim);
+        const std::size_t n = rows_of<Dim>();
+        for (const std::uint32_t i : keep)
+            if (i >= n && (!last_.empty() || !volume_.empty()))
+                throw invalid_argument("water: particle row " + std::to_string(i) + " is out of range");
+        if (!last_.empty()) {
+            std::vector<double> out(keep.size() * w);
+            for (std::size_t m = 0; m < keep.size(); ++m) std::copy_n(last_.data() + keep[m] * w, w, out.data() + m * w);
+            last_ = std::move(out);
+        }
+        if (!volume_.empty()) {
+            std::vector<double> out(keep.size());
+            for (std::size_t m = 0; m < keep.size(); ++m) out[m] = volume_[keep[m]];
+            volume_ = std::move(out);
+        }
+        n_ = keep.size();
+    }
+    /// Appends the rows `rows` of `from`, the water over other particles; an empty state is all
+    /// zeros. Throws `floe::invalid_argument` for a row out of `from`'s range.
+    template <class Dim>
+    void append(const water& from, std::span<const std::uint32_t> rows) {
+        constexpr std::size_t w = std::size_t(Dim::dim + Dim::rot_dim);
+        const std::size_t n = rows_of<Dim>(), nf = from.rows_of<Dim>();
+        for (const std::uint32_t i : rows)
+            if (i >= nf && (!from.last_.empty() || !from.volume_.empty()))
+                throw invalid_argument("water: particle row " + std::to_string(i) + " is out of range");
+        if (!last_.empty() || !from.last_.empty()) {
+            last_.resize(n * w, 0.0);
+            for (const std::uint32_t i : rows)
+                for (std::size_t k = 0; k < w; ++k) last_.push_back(from.last_.empty() ? 0.0 : from.last_[i * w + k]);
+        }
+        if (!volume_.empty() || !from.volume_.empty()) {
+            volume_.resize(n, 0.0);
+            for (const std::uint32_t i : rows) volume_.push_back(from.volume_.empty() ? 0.0 : from.volume_[i]);
+        }
+        n_ = n + rows.size();
+    }
+
     /// For checkpoints (io/checkpoint.hpp), in this order.
     template <class Archive>
     void serialize(Archive& ar) {
@@ -201,6 +245,14 @@ private:
     parameters p_;
     std::vector<double> last_;   // per particle: the drag force and torque of the last evaluation
     std::vector<double> volume_; // per particle: V_sub of the last evaluation (added mass)
+    std::size_t n_ = 0;          // particles at the last prepare, select or append
+
+    /// The particles the state is for (an empty state: the last count kept).
+    template <class Dim>
+    [[nodiscard]] std::size_t rows_of() const noexcept {
+        if (!last_.empty()) return last_.size() / std::size_t(Dim::dim + Dim::rot_dim);
+        return volume_.empty() ? n_ : volume_.size();
+    }
 };
 
 } // namespace floe::field

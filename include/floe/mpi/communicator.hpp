@@ -22,7 +22,9 @@
 #endif
 #include <mpi.h>
 
+#include <cstddef>
 #include <cstdint>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -119,6 +121,19 @@ public:
         int in = x ? 1 : 0, out = 0;
         detail::check(MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_LOR, comm_), "MPI_Allreduce (or)");
         return out != 0;
+    }
+    /// Every rank's `mine`, in rank order.
+    [[nodiscard]] std::vector<double> all_gather(std::span<const double> mine) const {
+        const auto n = static_cast<std::size_t>(size_);
+        int count = int(mine.size());
+        std::vector<int> counts(n, 0), offsets(n, 0);
+        detail::check(MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_), "MPI_Allgather");
+        for (std::size_t q = 1; q < n; ++q) offsets[q] = offsets[q - 1] + counts[q - 1];
+        std::vector<double> all(std::size_t(offsets.back() + counts.back()));
+        detail::check(MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE,
+                                     comm_),
+                      "MPI_Allgatherv");
+        return all;
     }
 
 private:

@@ -46,6 +46,7 @@
 #include <floe/io/checkpoint.hpp>
 #include <floe/mpi/communicator.hpp>
 #include <floe/mpi/halo.hpp>
+#include <floe/mpi/id_order_sum.hpp>
 #include <floe/mpi/parts.hpp>
 #include <floe/mpi/rcb.hpp>
 #include <floe/parallel/ghosts.hpp>
@@ -106,7 +107,6 @@ public:
         local_.keep_particles(plan_.local);
         breaks_seen_ = local_.breaks().size();
         local_.set_threads(1);
-        if constexpr (sim_type::has_fields) migrate_ = false; // their per-particle state does not move yet
         guard_every_ = local_.guard(); // run collectively in the step's hook instead
         local_.set_guard(0);
         restart_plan();
@@ -190,13 +190,9 @@ public:
     /// The step's guard (`simulation::set_guard` of the whole scene) runs over all ranks: when it
     /// trips on one, every rank throws the same `floe::simulation_error`.
     void step(std::size_t n = 1) {
-        const auto between = [this](store_type& p) {
-            halo_.exchange(comm_, p);
-            check_margin(p);
-            if (guard_every_ != 0 && (local_.step_count() + 1) % guard_every_ == 0) check();
-        };
         for (; n > 0; --n) { // one at a time: a cut comes between two steps
-            local_.step_with(1, between);
+            part_hook hook{this, id_order_sum(comm_, plan_.is_owned)};
+            local_.step_with(1, hook);
             if (bond_check_every_ != 0 && local_.step_count() % bond_check_every_ == 0) check_shared_bonds();
             if (due_ || (rebalance_limit_ != 0.0 && local_.step_count() % rebalance_every_ == 0 && imbalanced()))
                 redistribute();
@@ -232,20 +228,7 @@ public:
     /// Cuts the parts again from the particles' current places and weights and moves each
     /// particle, bond and contact spring to the ranks that need them (collective; the file
     /// comment). The step's bits do not change.
-    /// Throws `floe::invalid_argument` on every rank for a model with fields (walls, water),
-    /// whose per-particle state does not move between ranks yet (docs/parallel.md).
     void redistribute() {
-        if constexpr (sim_type::has_fields)
-            throw invalid_argument("a model with fields (walls, water) is not cut again over the ranks yet: their "
-                                   "per-particle state does not move; give a margin that covers the run");
-        else
-            redistribute_parts();
-    }
-
-private:
-    void redistribute_parts()
-        requires(!sim_type::has_fields)
-    {
         const double t0 = MPI_Wtime();
         const auto& p = local_.particles();
         const auto& bs = local_.bonds();
@@ -289,7 +272,7 @@ private:
         }
         const auto needs = [&](std::size_t i, std::size_t k) { return need[i * nn + k] != 0; };
         std::vector<piece> out;
-        for (int q = 0; q < ranks; ++q) out.emplace_back(empty_store());
+        for (int q = 0; q < ranks; ++q) out.emplace_back(empty_store(), local_.fields().empty_like());
         std::vector<std::vector<std::uint32_t>> rows(static_cast<std::size_t>(ranks));
         for (std::size_t m = 0; m < no; ++m)
             for (std::size_t k = 0; k < nn; ++k)
@@ -297,7 +280,10 @@ private:
                     rows[std::size_t(near[k])].push_back(plan_.owned[m]);
                     out[std::size_t(near[k])].owner.push_back(part.part[m]);
                 }
-        for (int q = 0; q < ranks; ++q) out[std::size_t(q)].particles.append(p, rows[std::size_t(q)]);
+        for (int q = 0; q < ranks; ++q) {
+            out[std::size_t(q)].particles.append(p, rows[std::size_t(q)]);
+            out[std::size_t(q)].fields.append(local_.fields(), rows[std::size_t(q)]);
+        }
         // the bonds this rank answers for (first particle owned): intact ones to every rank that
         // keeps both particles, broken ones (and the records) to the new owner of the first
         for (std::size_t b = 0; b < bs.size(); ++b) {
@@ -401,26 +387,15 @@ public:
     /// The whole scene as one process holds it now, on rank 0 (collective; the other ranks get
     /// their part back unchanged): its particles in stable-id order, every bond in the scene's
     /// bond order, the contacts' springs, the break log, the guard.
-    /// Throws `floe::invalid_argument` on every rank for a model with fields, as `redistribute`.
     [[nodiscard]] sim_type gather_whole() const {
-        if constexpr (sim_type::has_fields)
-            throw invalid_argument("a model with fields (walls, water) cannot be gathered from the ranks yet: their "
-                                   "per-particle state does not move");
-        else
-            return gather_parts();
-    }
-
-private:
-    [[nodiscard]] sim_type gather_parts() const
-        requires(!sim_type::has_fields)
-    {
         const auto& p = local_.particles();
         const auto& bs = local_.bonds();
         std::vector<piece> out;
-        for (int q = 0; q < comm_.size(); ++q) out.emplace_back(empty_store());
+        for (int q = 0; q < comm_.size(); ++q) out.emplace_back(empty_store(), local_.fields().empty_like());
         piece& to = out[0];
         to.owner.assign(plan_.owned.size(), 0);
         to.particles.append(p, plan_.owned);
+        to.fields.append(local_.fields(), plan_.owned);
         for (std::size_t b = 0; b < bs.size(); ++b)
             if (plan_.is_owned[bs.first()[b]] != 0)
                 to.bonds.push(bs, b, bond_key_[b], p.ids()[bs.first()[b]], p.ids()[bs.second()[b]]);
@@ -434,13 +409,12 @@ private:
             const std::vector<piece> in = swap(out);
             if (comm_.rank() != 0) return;
             assembled a = assemble(in);
-            whole.replace_part(std::move(a.particles), std::move(a.bonds), a.springs, std::move(log));
+            install(whole, std::move(a), std::move(log));
             whole.set_guard(guard_every_);
         });
         return whole;
     }
 
-public:
     /// Writes the whole scene (`gather_whole`) and `extra` to `path` with `note`, as one process
     /// writes its checkpoint (io/checkpoint.hpp), from rank 0 (collective): the file resumes on
     /// any rank count (`load_distributed`) or in one process (`io::load_checkpoint`). A failure
@@ -475,6 +449,20 @@ private:
         std::size_t id_count = 0;
     };
 
+    /// The step's hook (`simulation::step_with`): the ghosts brought up to date between the drift
+    /// and the forces, the fields' totals summed over the ranks in stable-id order.
+    struct part_hook {
+        distributed_simulation* self;
+        id_order_sum sum;
+        void operator()(store_type& p) { self->between_drift_and_forces(p); }
+        [[nodiscard]] id_order_sum& field_sum() noexcept { return sum; }
+    };
+    void between_drift_and_forces(store_type& p) {
+        halo_.exchange(comm_, p);
+        check_margin(p);
+        if (guard_every_ != 0 && (local_.step_count() + 1) % guard_every_ == 0) check();
+    }
+
     using bond_records = parts::bond_records<sim_type>;
     using piece = parts::piece<sim_type>;
     using assembled = parts::assembled<sim_type>;
@@ -498,21 +486,28 @@ private:
 
     [[nodiscard]] store_type empty_store() const { return parts::empty_like(local_.particles()); }
     [[nodiscard]] assembled assemble(const std::vector<piece>& in) const {
-        return parts::assemble<sim_type>(in, local_.particles());
+        return parts::assemble<sim_type>(in, local_.particles(), local_.fields());
+    }
+    /// Gives `sim` the part `a` and the break log `log`.
+    static void install(sim_type& sim, assembled a, std::vector<bond::break_record> log) {
+        if constexpr (sim_type::has_fields)
+            sim.replace_part(std::move(a.particles), std::move(a.bonds), a.springs, std::move(log), a.fields);
+        else
+            sim.replace_part(std::move(a.particles), std::move(a.bonds), a.springs, std::move(log));
     }
 
     /// Installs this rank's new part from the pieces it received.
     void take(const std::vector<piece>& in, std::vector<bond::break_record> log) {
         assembled a = assemble(in);
-        local_.replace_part(std::move(a.particles), std::move(a.bonds), a.springs, std::move(log));
         bond_key_ = std::move(a.keys);
         detached_ = std::move(a.detached);
         plan_.owner = std::move(a.owner);
+        install(local_, std::move(a), std::move(log));
     }
 
     /// Every rank's pieces for this one (collective: one all-to-all of their bytes).
     [[nodiscard]] std::vector<piece> swap(const std::vector<piece>& out) const {
-        return parts::exchange<sim_type>(comm_, out, local_.particles(), redistribute_bytes_);
+        return parts::exchange<sim_type>(comm_, out, local_.particles(), local_.fields(), redistribute_bytes_);
     }
 
     /// After a cut: the owned particles, the ghost lists, the buffers and the places the margin
@@ -683,19 +678,7 @@ private:
     }
 
     /// Every rank's `mine`, in rank order (collective).
-    [[nodiscard]] std::vector<double> all_gather(const std::vector<double>& mine) const {
-        const int ranks = comm_.size();
-        int count = int(mine.size());
-        auto counts = std::vector<int>(std::size_t(ranks), 0);
-        auto offsets = std::vector<int>(std::size_t(ranks), 0);
-        detail::check(MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_.handle()), "MPI_Allgather");
-        for (int q = 1; q < ranks; ++q) offsets[std::size_t(q)] = offsets[std::size_t(q - 1)] + counts[std::size_t(q - 1)];
-        std::vector<double> all(std::size_t(offsets.back() + counts.back()));
-        detail::check(MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(),
-                                     MPI_DOUBLE, comm_.handle()),
-                      "MPI_Allgatherv");
-        return all;
-    }
+    [[nodiscard]] std::vector<double> all_gather(const std::vector<double>& mine) const { return comm_.all_gather(mine); }
 
     communicator comm_;
     sim_type local_;

@@ -61,13 +61,16 @@ struct bond_records {
     }
 };
 
-/// What one rank sends another in a cut: particle rows with their new owners, bonds, springs.
+/// What one rank sends another in a cut: particle rows with their new owners and the fields'
+/// state of those rows (walls, water), bonds, springs.
 template <class Sim>
 struct piece {
     using store_type = typename Sim::store_type;
+    using field_set = typename Sim::field_set;
     using scalar = typename Sim::scalar;
-    explicit piece(store_type empty) : particles(std::move(empty)) {}
+    piece(store_type empty, field_set no_rows) : particles(std::move(empty)), fields(std::move(no_rows)) {}
     store_type particles;
+    field_set fields; // row for row with `particles`
     std::vector<std::int32_t> owner;
     bond_records<Sim> bonds;
     std::vector<particle_id> spring_a, spring_b;
@@ -80,7 +83,7 @@ struct piece {
     }
     template <class Archive>
     void serialize(Archive& ar) {
-        ar(particles)(owner)(bonds)(spring_a)(spring_b)(spring_xi);
+        ar(particles)(fields)(owner)(bonds)(spring_a)(spring_b)(spring_xi);
     }
 };
 
@@ -88,6 +91,7 @@ struct piece {
 template <class Sim>
 struct assembled {
     typename Sim::store_type particles;
+    typename Sim::field_set fields; // row for row with `particles`
     std::vector<int> owner;
     typename Sim::bond_store_type bonds;
     std::vector<std::uint64_t> keys;
@@ -106,18 +110,20 @@ template <class Store>
 /// Puts a rank's part together from the pieces it received: the particles in increasing stable
 /// id, with their owners; the bonds whose two particles it holds in the whole scene's bond order
 /// (a broken one without them kept aside as a record: an intact one without them is a logic
-/// error); the springs keyed by stable ids. `like`: a store of the scene (its dimension and
-/// materials).
+/// error); the springs keyed by stable ids. `like`, `like_fields`: a store and the fields of
+/// the scene (its dimension, materials, walls and water).
 template <class Sim>
-[[nodiscard]] assembled<Sim> assemble(const std::vector<piece<Sim>>& in, const typename Sim::store_type& like) {
+[[nodiscard]] assembled<Sim> assemble(const std::vector<piece<Sim>>& in, const typename Sim::store_type& like,
+                                      const typename Sim::field_set& like_fields) {
     using store_type = typename Sim::store_type;
     using scalar = typename Sim::scalar;
-    assembled<Sim> out{empty_like(like), {}, {}, {}, {}, {}};
+    assembled<Sim> out{empty_like(like), like_fields.empty_like(), {}, {}, {}, {}, {}};
     std::vector<int> owner;
     for (const piece<Sim>& pc : in) {
         std::vector<std::uint32_t> all(pc.particles.size());
         std::iota(all.begin(), all.end(), 0u);
         out.particles.append(pc.particles, all);
+        out.fields.append(pc.fields, all);
         owner.insert(owner.end(), pc.owner.begin(), pc.owner.end());
     }
     std::vector<std::uint32_t> order(out.particles.size());
@@ -125,6 +131,7 @@ template <class Sim>
     const auto ids = out.particles.ids();
     std::sort(order.begin(), order.end(), [&](std::uint32_t u, std::uint32_t v) { return ids[u] < ids[v]; });
     out.particles.select(order);
+    out.fields.select(order);
     for (const std::uint32_t k : order) out.owner.push_back(owner[k]);
     // the bonds in the whole scene's order
     std::vector<std::pair<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>>> bonds;
@@ -164,11 +171,12 @@ template <class Sim>
 
 
 /// Every rank's pieces for this one, `out[q]` going to rank q (collective: one all-to-all of
-/// their bytes, io/archive.hpp); `bytes_sent` grows by what this rank sent. `like`: a store of the
-/// scene.
+/// their bytes, io/archive.hpp); `bytes_sent` grows by what this rank sent. `like`, `like_fields`:
+/// a store and the fields of the scene.
 template <class Sim>
 [[nodiscard]] std::vector<piece<Sim>> exchange(const communicator& comm, const std::vector<piece<Sim>>& out,
-                                               const typename Sim::store_type& like, std::uint64_t& bytes_sent) {
+                                               const typename Sim::store_type& like,
+                                               const typename Sim::field_set& like_fields, std::uint64_t& bytes_sent) {
     const int ranks = comm.size();
     std::vector<unsigned char> send;
     const auto n = static_cast<std::size_t>(ranks);
@@ -196,7 +204,7 @@ template <class Sim>
     bytes_sent += send.size();
     std::vector<piece<Sim>> in;
     for (int q = 0; q < ranks; ++q) {
-        in.emplace_back(empty_like(like));
+        in.emplace_back(empty_like(like), like_fields.empty_like());
         io::byte_reader r(std::span<const unsigned char>(recv.data() + roffsets[std::size_t(q)],
                                                          std::size_t(rcounts[std::size_t(q)])),
                           "the part from rank " + std::to_string(q));

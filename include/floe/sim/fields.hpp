@@ -48,10 +48,22 @@ public:
             if constexpr (requires { f.finish(ctx); }) f.finish(ctx);
         });
     }
-    void commit(const particle_store<Dim>& p) {
+    /// The fields' totals, summed by `sum` (concepts/field.hpp: `particle_order_sum` in one
+    /// process).
+    template <class Sum>
+    void commit(const particle_store<Dim>& p, Sum& sum) {
         each([&](auto& f) {
-            if constexpr (requires { f.commit(p); }) f.commit(p);
+            if constexpr (requires { f.commit(p, sum); }) f.commit(p, sum);
+            else if constexpr (requires { f.commit(p); }) {
+                static_assert(std::is_same_v<Sum, particle_order_sum>,
+                              "this field sums its totals in one process only (it has no commit(particles, sum))");
+                f.commit(p);
+            }
         });
+    }
+    void commit(const particle_store<Dim>& p) {
+        particle_order_sum sum;
+        commit(p, sum);
     }
     /// After the particles were reordered: order[new] = old.
     void permute(std::span<const std::uint32_t> order) {
@@ -63,11 +75,27 @@ public:
     /// A field that keeps per-particle state (it has `permute`) must have `select` too.
     void select(std::span<const std::uint32_t> keep) {
         each([&](auto& f) {
-            if constexpr (requires { f.select(keep); }) f.select(keep);
+            if constexpr (requires { f.template select<Dim>(keep); }) f.template select<Dim>(keep);
             else static_assert(!requires { f.permute(keep); },
                                "this field keeps per-particle state but cannot be cut down to a part (no select)");
         });
     }
+    /// After the particles `rows` of another part were appended (particle_store::append): their
+    /// per-particle state from `from`, the same fields over that part.
+    void append(const field_set& from, std::span<const std::uint32_t> rows) {
+        std::apply(
+            [&](auto&... f) {
+                std::apply([&](const auto&... g) { (append_one(f, g, rows), ...); }, from.fields_);
+            },
+            fields_);
+    }
+    /// The same fields without particles: what `append` fills.
+    [[nodiscard]] field_set empty_like() const {
+        field_set e = *this;
+        e.select({});
+        return e;
+    }
+
     /// The energy the fields store under gravity g, J.
     [[nodiscard]] double energy(const particle_store<Dim>& p, const typename Dim::vector& g) const {
         double e = 0.0;
@@ -90,6 +118,12 @@ public:
     }
 
 private:
+    template <class T>
+    static void append_one(T& f, const T& from, std::span<const std::uint32_t> rows) {
+        if constexpr (requires { f.template append<Dim>(from, rows); }) f.template append<Dim>(from, rows);
+        else static_assert(!requires { f.permute(rows); },
+                           "this field keeps per-particle state but cannot take another part's (no append)");
+    }
     template <class Fn>
     void each(Fn&& fn) {
         std::apply([&](auto&... f) { (fn(f), ...); }, fields_);
