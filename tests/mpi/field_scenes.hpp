@@ -1,0 +1,201 @@
+// SPDX-License-Identifier: MIT
+// Scenes with fields that the MPI tests compare, each small and loaded fast so that it touches
+// its walls and (where it has bonds) breaks within a short run: level ice floating in water,
+// pushed by a sloping structure against a back wall; a bonded block pressed between two rigid
+// platens; a column of loose disks that collapses under gravity in a box of three walls. With
+// them the state of every particle by stable id, from one process or gathered from the ranks,
+// and the walls' loads and statistics compared bit for bit.
+#pragma once
+
+#include "beam_state.hpp"
+
+#include <floe/field/walls.hpp>
+#include <floe/field/water.hpp>
+#include <floe/floe.hpp>
+#include <floe/mpi/decomposition.hpp>
+#include <floe/scene/granular_box.hpp>
+#include <floe/scene/level_ice.hpp>
+#include <floe/scene/specimen.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <numbers>
+#include <vector>
+
+namespace floe_mpi_test {
+
+using walls = floe::field::walls<floe::contact::hertz>;
+
+/// Ice, water and a structure (examples/ice_structure.cpp).
+using ice_model = floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::parallel_bond,
+                              floe::integrate::velocity_verlet, floe::field::water, walls>;
+using ice_sim = floe::simulation<ice_model>;
+/// A bonded block between platens.
+using press_model = floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::parallel_bond,
+                                floe::integrate::velocity_verlet, walls>;
+using press_sim = floe::simulation<press_model>;
+/// Loose disks in a box of walls.
+using box_model =
+    floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::no_bond, floe::integrate::velocity_verlet, walls>;
+using box_sim = floe::simulation<box_model>;
+
+/// A 2D section (disks 1 m thick) through level ice h_i = 0.1 m thick (4 rows at d = 25 mm,
+/// h = 90 mm) and 1.5 m long, 238 disks bonded to give E = 2 GPa and sigma_f = 0.6 MPa
+/// (scene::calibrated_bond), floating at its draft under gravity in still water. Wall 0: a
+/// steel slope at 45 degrees rising away from the ice, at the height of the sheet's underside
+/// `gap` ahead of its front edge, moving into the ice at `speed`; wall 1: a fixed vertical wall
+/// against the sheet's far end. At 0.4 of the critical time step.
+inline ice_sim ice_sheet(double speed = 2.0, double gap = 0.0) {
+    const double h_ice = 0.1, d = 0.025, angle = std::numbers::pi / 4;
+    const std::size_t rows = floe::scene::rows_for_height(h_ice, d);
+    const auto bond = floe::scene::calibrated_bond(2, 2e9, 0.6e6, floe::scene::hex_height(rows, d) / d);
+    ice_sim sim{floe::disk2d<double>{1.0}, floe::contact::hertz{{.restitution = 0.3, .friction = 0.1}},
+                floe::bond::parallel_bond{bond}};
+    floe::scene::level_ice_spec spec;
+    spec.thickness = h_ice;
+    spec.length = 1.5;
+    spec.d = d;
+    spec.material = sim.add_material({900.0, 2e9, 0.3});
+    spec.hold_far_end = false; // the back wall holds it
+    const auto sheet = floe::scene::build_level_ice(sim, spec);
+    sim.set_gravity({0.0, -9.81});
+    sim.field<floe::field::water>() = floe::field::water(floe::field::water::parameters{});
+    auto& w = sim.field<walls>();
+    w.set_law(floe::contact::hertz{{.restitution = 0.3, .friction = 0.1}});
+    floe::field::rigid_wall face;
+    face.point = {sheet.front + gap - sheet.bottom / std::tan(angle), 0.0, 0.0}; // the face at y = 0
+    face.normal = {-std::sin(angle), std::cos(angle), 0.0};
+    face.velocity = {-speed, 0.0, 0.0};
+    face.material = {7850.0, 200e9, 0.3};
+    w.add(face);
+    floe::field::rigid_wall back;
+    back.point = {sheet.back, 0.0, 0.0};
+    back.normal = {1.0, 0.0, 0.0};
+    back.material = face.material;
+    w.add(back);
+    sim.set_time_step(0.4 * sim.critical_time_step());
+    return sim;
+}
+
+/// A compression block of the paper's lattice and bonds, squat: 200 mm wide, 120 mm high and
+/// 100 mm thick at d = 10 mm, E = 1 GPa, sigma_b = 1 MPa, bonded, between two steel platens of
+/// `field::walls` (scene::plate_kind::platens) with friction 0.1: wall 0 the bottom one, fixed;
+/// wall 1 the top one, moving down at `speed`. At half the critical time step.
+inline press_sim press(double speed = 2.0) {
+    press_sim sim{floe::disk2d<double>{0.1}, floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
+                  floe::bond::parallel_bond{{.youngs_modulus = 1e9, .tensile_strength = 1e6}}};
+    sim.field<walls>().set_law(floe::contact::hertz{{.restitution = 0.3, .friction = 0.1}});
+    auto spec = floe::scene::paper_specimen(floe::scene::test_kind::compression, 0.01);
+    spec.width = 0.2; // wider than high: the parts are cut across the platens
+    spec.height = 0.12;
+    spec.speed = speed;
+    spec.plates = floe::scene::plate_kind::platens;
+    spec.material = sim.add_material({920.0, 1e9, 0.3});
+    spec.tool_material = sim.add_material({7850.0, 200e9, 0.3});
+    const auto sp = floe::scene::build_specimen(sim, spec);
+    floe::scene::bond_specimen(sim, sp);
+    sim.set_time_step(0.5 * sim.critical_time_step());
+    return sim;
+}
+
+/// A dam break: `across` x `up` soft disks (E = 1 MPa, radii 4 to 5 mm from a fixed sequence,
+/// disks 10 mm thick) at rest on a grid of pitch 10.2 mm in the left corner of a box 0.2 m
+/// wide, released under gravity: the column settles, collapses, spreads along the floor and
+/// reaches the right wall. Wall 0: the floor (y = 0), wall 1: the left wall (x = 0), wall 2: the
+/// right wall (x = 0.2 m), all of the disks' material, with friction 0.3. At 0.3 of the
+/// critical time step for impacts at 2 m/s.
+inline box_sim dam_break(int across = 8, int up = 30) {
+    const floe::contact::hertz law{{.restitution = 0.5, .friction = 0.3, .impact_velocity = 2.0}};
+    box_sim sim{floe::disk2d<double>{0.01}, law, floe::bond::no_bond{}};
+    const auto m = sim.add_material({920.0, 1e6, 0.3});
+    const double pitch = 0.0102, r_max = 0.005, width = 0.2;
+    floe::scene::splitmix64 rng(7);
+    for (int j = 0; j < up; ++j)
+        for (int i = 0; i < across; ++i) {
+            const double r = r_max * (0.8 + 0.2 * rng.uniform());
+            // every other row shifted by a tenth of the pitch, so the column does not stand as a stack
+            const double x = pitch * (i + 0.5 + (j % 2 ? 0.1 : 0.0)), y = pitch * (j + 0.5);
+            sim.add_particle({.position = {x, y}, .radius = r, .material = m});
+        }
+    sim.set_gravity({0.0, -9.81});
+    auto& w = sim.field<walls>();
+    w.set_law(law);
+    floe::field::rigid_wall wall;
+    wall.material = {920.0, 1e6, 0.3};
+    wall.normal = {0.0, 1.0, 0.0}; // the floor
+    w.add(wall);
+    wall.normal = {1.0, 0.0, 0.0}; // the left wall
+    w.add(wall);
+    wall.point = {width, 0.0, 0.0}; // the right wall
+    wall.normal = {-1.0, 0.0, 0.0};
+    w.add(wall);
+    sim.set_time_step(0.3 * sim.critical_time_step());
+    return sim;
+}
+
+/// Position, velocity, force, spin and torque of every particle (state_width numbers), by stable
+/// id, in one process.
+template <class Model>
+std::vector<double> serial_state(const floe::simulation<Model>& s) {
+    const auto& p = s.particles();
+    std::vector<double> out(p.size() * state_width);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        double* o = out.data() + std::size_t(p.ids()[i]) * state_width;
+        for (int c = 0; c < 2; ++c) {
+            o[c] = p.x(c)[i];
+            o[2 + c] = p.v(c)[i];
+            o[4 + c] = p.f(c)[i];
+        }
+        o[6] = p.omega(0)[i];
+        o[7] = p.torque(0)[i];
+    }
+    return out;
+}
+
+/// The same gathered from the owners on the ranks.
+template <class Model>
+std::vector<double> distributed_state(const floe::mpi::distributed_simulation<Model>& ds) {
+    const auto& p = ds.local().particles();
+    return ds.template gather_by_id<state_width>([&](std::size_t i, auto& o) {
+        for (int c = 0; c < 2; ++c) {
+            o[std::size_t(c)] = p.x(c)[i];
+            o[std::size_t(2 + c)] = p.v(c)[i];
+            o[std::size_t(4 + c)] = p.f(c)[i];
+        }
+        o[6] = p.omega(0)[i];
+        o[7] = p.torque(0)[i];
+    });
+}
+
+/// Doubles of the walls' loads (force, moment) and statistics (peak, lowest, sum) that differ in
+/// any bit between `a` and `b`, and the contact counts and evaluation counts that differ (a
+/// different number of walls counts every wall).
+inline std::size_t differing_wall_bits(const walls& a, const walls& b) {
+    if (a.size() != b.size()) return a.size() + b.size();
+    const auto differ = [](const std::array<double, 3>& u, const std::array<double, 3>& v) {
+        std::size_t n = 0;
+        for (std::size_t k = 0; k < 3; ++k) n += std::memcmp(&u[k], &v[k], sizeof(double)) != 0;
+        return n;
+    };
+    std::size_t n = 0;
+    for (std::size_t w = 0; w < a.size(); ++w) {
+        const auto &la = a.load(w), &lb = b.load(w);
+        n += differ(la.force, lb.force) + differ(la.moment, lb.moment) + (la.contacts != lb.contacts);
+        const auto &sa = a.statistics(w), &sb = b.statistics(w);
+        n += differ(sa.peak, sb.peak) + differ(sa.lowest, sb.lowest) + differ(sa.sum, sb.sum) +
+             (sa.evaluations != sb.evaluations);
+    }
+    return n;
+}
+
+/// Wall contacts over all walls at the last evaluation.
+inline std::size_t wall_contacts(const walls& w) {
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < w.size(); ++k) n += w.load(k).contacts;
+    return n;
+}
+
+} // namespace floe_mpi_test
