@@ -15,8 +15,10 @@
 ///  - `set_tool_speed` sets the pin's speed on every rank that keeps a pin particle;
 ///  - `max_bond_utilisation`: each rank's largest over the bonds whose first particle it owns,
 ///    and the largest of those (an exact maximum);
-///  - `check()`: the guard over all ranks.
-/// Platens (field::walls) are not distributed yet, so a test with them is refused.
+///  - `check()`: the guard over all ranks;
+///  - `field<F>()`: this rank's field F. A platen's load (field::walls) is summed over the ranks
+///    in stable-id order, so every rank has the load of one process; the drive sets the top
+///    platen's speed on every rank (`set_velocity` at the same time and speed everywhere).
 #pragma once
 
 #include <floe/core/error.hpp>
@@ -48,11 +50,9 @@ public:
 
     /// Cuts `whole` (built with `s` on every rank, its time step set, not stepped) over the ranks
     /// of `comm` with `margin` (distributed_simulation). Throws `floe::invalid_argument` on every
-    /// rank where `distributed_simulation` does, and for platens.
+    /// rank where `distributed_simulation` does.
     distributed_specimen(const communicator& comm, sim_type whole, const scene::specimen& s, double margin)
         : spec_(s), view_(measured(whole, s)), ds_(comm, std::move(whole), margin) {
-        if (s.spec.plates == scene::plate_kind::platens)
-            throw invalid_argument("a specimen between platens cannot be distributed yet (its walls are not)");
         refresh();
         breaks_ = ds_.breaks();
     }
@@ -75,9 +75,20 @@ public:
         breaks_ = ds_.breaks();
     }
     [[nodiscard]] const std::vector<bond::break_record>& breaks() const noexcept { return breaks_; }
+    /// This rank's field F (its totals are the whole scene's: see the file comment).
+    template <class F>
+    [[nodiscard]] F& field() noexcept {
+        return ds_.local().template field<F>();
+    }
+    template <class F>
+    [[nodiscard]] const F& field() const noexcept {
+        return ds_.local().template field<F>();
+    }
 
-    /// The pin's (or top plate's) speed, moving down, on every rank that keeps its particles.
+    /// The pin's (or top plate's) speed, moving down, on every rank that keeps its particles;
+    /// the top platen's on every rank.
     friend void set_tool_speed(distributed_specimen& d, const scene::specimen& s, double speed) {
+        if (s.spec.plates == scene::plate_kind::platens) return measure::set_tool_speed(d.ds_.local(), s, speed);
         auto& p = d.ds_.local().particles();
         for (const auto id : s.loaded) {
             const std::size_t i = p.find(id);
