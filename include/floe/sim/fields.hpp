@@ -55,7 +55,7 @@ public:
         each([&](auto& f) {
             if constexpr (requires { f.commit(p, sum); }) f.commit(p, sum);
             else if constexpr (requires { f.commit(p); }) {
-                static_assert(std::is_same_v<Sum, particle_order_sum>,
+                static_assert(std::is_same_v<Sum, particle_order_sum> && sizeof(f) > 0, // (dependent: checked per field)
                               "this field sums its totals in one process only (it has no commit(particles, sum))");
                 f.commit(p);
             }
