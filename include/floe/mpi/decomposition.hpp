@@ -37,6 +37,11 @@
 /// the bits of one process. A particle that moves half the margin between two cuts (in one step,
 /// for a tiny margin) stops every rank with one error.
 ///
+/// Fields (walls, water) act on every local particle from its own state, ghosts included; their
+/// per-particle state moves with its particle at a cut, and their totals (a wall's load) are
+/// summed over the owned particles of all ranks in stable-id order (mpi/id_order_sum.hpp), so
+/// every rank holds the whole scene's load, bit for bit.
+///
 /// Checkpoints (`save_checkpoint`, `load_distributed`): the whole scene gathered to rank 0 and
 /// written as one process writes it (io/checkpoint.hpp), so a file written on any rank count
 /// resumes on any other, or in one process.
