@@ -143,6 +143,11 @@ public:
     [[nodiscard]] double redistribute_seconds() const noexcept { return redistribute_seconds_; }
     [[nodiscard]] std::uint64_t redistribute_bytes() const noexcept { return redistribute_bytes_; }
 
+    /// Wall seconds this rank spent summing the fields' totals over the ranks (a wall's load:
+    /// mpi/id_order_sum.hpp), and the rows it sent for them.
+    [[nodiscard]] double field_sum_seconds() const noexcept { return field_sum_seconds_; }
+    [[nodiscard]] std::uint64_t field_sum_rows() const noexcept { return field_sum_rows_; }
+
     /// Whether the parts are cut again when a particle has moved a quarter of the margin (the
     /// default); off, such a run stops at half the margin with an error, as a static cut must.
     void set_migration(bool on) noexcept { migrate_ = on; }
@@ -196,7 +201,7 @@ public:
     /// trips on one, every rank throws the same `floe::simulation_error`.
     void step(std::size_t n = 1) {
         for (; n > 0; --n) { // one at a time: a cut comes between two steps
-            part_hook hook{this, id_order_sum(comm_, plan_.is_owned)};
+            part_hook hook{this, id_order_sum(comm_, plan_.is_owned, &field_sum_seconds_, &field_sum_rows_)};
             local_.step_with(1, hook);
             if (bond_check_every_ != 0 && local_.step_count() % bond_check_every_ == 0) check_shared_bonds();
             if (due_ || (rebalance_limit_ != 0.0 && local_.step_count() % rebalance_every_ == 0 && imbalanced()))
@@ -700,6 +705,8 @@ private:
     std::uint64_t redistributions_ = 0;
     mutable std::uint64_t redistribute_bytes_ = 0; // counted by every exchange of parts
     double redistribute_seconds_ = 0.0;
+    double field_sum_seconds_ = 0.0;
+    std::uint64_t field_sum_rows_ = 0;
     std::size_t guard_every_ = 0;
     halo<store_type> halo_;
 };

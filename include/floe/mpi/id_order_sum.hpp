@@ -21,16 +21,21 @@ namespace floe::mpi {
 
 class id_order_sum {
 public:
-    /// Sums over `comm`, counting the local particles whose `owned` entry is not 0.
-    id_order_sum(const communicator& comm, std::span<const std::uint8_t> owned) noexcept : comm_(&comm), owned_(owned) {}
+    /// Sums over `comm`, counting the local particles whose `owned` entry is not 0; adds the wall
+    /// seconds of each `total` to `*seconds` and the rows it sends to `*rows` where given.
+    id_order_sum(const communicator& comm, std::span<const std::uint8_t> owned, double* seconds = nullptr,
+                 std::uint64_t* rows = nullptr) noexcept
+        : comm_(&comm), owned_(owned), seconds_(seconds), rows_(rows) {}
 
     [[nodiscard]] bool counts(std::size_t i) const noexcept { return owned_[i] != 0; }
 
     /// rows: (group, stable id, `width` values) each, this rank's (collective).
     void total(std::size_t /*groups*/, std::size_t width, std::span<const double> rows, std::span<double> totals,
                std::span<std::uint64_t> counts) {
+        const double t0 = MPI_Wtime();
         const std::vector<double> all = comm_->all_gather(rows);
         const std::size_t w = width + 2, n = all.size() / w;
+        if (rows_) *rows_ += rows.size() / w;
         order_.resize(n);
         std::iota(order_.begin(), order_.end(), std::size_t(0));
         std::sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) {
@@ -44,12 +49,15 @@ public:
             ++counts[g];
             for (std::size_t k = 0; k < width; ++k) totals[g * width + k] += row[2 + k];
         }
+        if (seconds_) *seconds_ += MPI_Wtime() - t0;
     }
 
 private:
     const communicator* comm_;
     std::span<const std::uint8_t> owned_;
     std::vector<std::size_t> order_;
+    double* seconds_;
+    std::uint64_t* rows_;
 };
 
 } // namespace floe::mpi
