@@ -45,11 +45,16 @@ if(FLOE_MPI)
               "-DARGS=${floe_mpi_step_flags},$<TARGET_FILE:floe_mpi_step>,--d,0.02,--warm,5,--batches,2,--steps,5"
               -DEXPECT=0 "-DOUT_MATCH=ranks=2 dim=2"
               -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
+    add_test(NAME mpi.step_driver_ice
+      COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=${MPIEXEC_EXECUTABLE}"
+              "-DARGS=${floe_mpi_step_flags},$<TARGET_FILE:floe_mpi_step>,--scene,ice,--d,0.05,--warm,5,--batches,2,--steps,5"
+              -DEXPECT=0 "-DOUT_MATCH=scene=ice ranks=2 dim=2"
+              -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
     add_test(NAME mpi.step_driver_bad_option
       COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_mpi_step>" "-DARGS=--dim,4"
               -DEXPECT=2 "-DMATCH=--dim must be 2 or 3"
               -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
-    set_tests_properties(mpi.step_driver mpi.step_driver_bad_option PROPERTIES
+    set_tests_properties(mpi.step_driver mpi.step_driver_ice mpi.step_driver_bad_option PROPERTIES
       LABELS mpi TIMEOUT 120
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_mpi_yield_when_idle=1")
   endif()
