@@ -12,6 +12,13 @@ foreach(source IN LISTS floe_example_sources)
     RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/examples")
 endforeach()
 
+# ice_structure runs over MPI ranks where floe::mpi is built (`mpirun -np N ice_structure ...`,
+# docs/parallel.md); without mpirun it is a one-rank run, as without MPI.
+if(FLOE_MPI AND TARGET floe_example_ice_structure)
+  target_link_libraries(floe_example_ice_structure PRIVATE floe::mpi)
+  target_compile_definitions(floe_example_ice_structure PRIVATE FLOE_EXAMPLE_MPI=1)
+endif()
+
 find_package(Threads REQUIRED)
 # nlohmann_json reads the specimen examples' --config files (common/config_file.hpp); floe::floe
 # itself does not depend on it.
@@ -254,6 +261,21 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
             "${CMAKE_CURRENT_BINARY_DIR}/restart_ice_structure" INT --length 8 --max-time 0.7)
   set_tests_properties(example.ice_structure.restart_after_sigINT PROPERTIES LABELS examples TIMEOUT 300
     ENVIRONMENT "RESUME_OPTIONS=--max-time 0.7")
+  # over MPI ranks: the numbers, load record and break log of one process on 2 and 3 ranks, a
+  # checkpoint written on 2 ranks resumed on 3 and in one process (docs/parallel.md)
+  if(FLOE_MPI)
+    set(floe_ice_mpi_flags ${MPIEXEC_PREFLAGS})
+    execute_process(COMMAND "${MPIEXEC_EXECUTABLE}" --version OUTPUT_VARIABLE floe_ice_mpiexec_version
+                    ERROR_VARIABLE floe_ice_mpiexec_version RESULT_VARIABLE floe_ice_mpiexec_result)
+    if(floe_ice_mpiexec_result EQUAL 0 AND floe_ice_mpiexec_version MATCHES "Open MPI|OpenRTE")
+      list(APPEND floe_ice_mpi_flags --oversubscribe)
+    endif()
+    add_test(NAME example.ice_structure.mpi
+      COMMAND "${PROJECT_SOURCE_DIR}/tests/examples/ice_mpi.sh" "${MPIEXEC_EXECUTABLE}"
+              "$<TARGET_FILE:floe_example_ice_structure>" "${CMAKE_CURRENT_BINARY_DIR}/ice_mpi" ${floe_ice_mpi_flags})
+    set_tests_properties(example.ice_structure.mpi PROPERTIES LABELS "examples;mpi" TIMEOUT 300
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_mpi_yield_when_idle=1")
+  endif()
   # --vtk and --png (the pictures where gnuplot is found) write their files; a resumed series
   # goes on with the same last frame
   find_program(FLOE_GNUPLOT_EXECUTABLE gnuplot)

@@ -10,6 +10,10 @@
 /// and `--config` as in the lab-test examples. All options and their defaults:
 /// ice_structure --help
 ///
+/// Built with floe::mpi (CMake FLOE_MPI=ON), `mpirun -np N ice_structure ...` spreads the run
+/// over N ranks (mpi/decomposition.hpp) with the same results, load record and break log as one
+/// process, bit for bit; rank 0 prints and writes the files (docs/parallel.md).
+///
 /// `break_ice` below is the whole problem: the model, the ice, the water, the structure, the time
 /// step, the run and the measurement. The command line, the outputs a run can write besides its
 /// result (checkpoints, ParaView, pictures) and the printout are in common/ice_cli.hpp,
@@ -22,19 +26,37 @@
 #include <floe/measure/ice_load.hpp>
 #include <floe/measure/ice_sheet.hpp>
 #include <floe/scene/level_ice.hpp>
+#ifdef FLOE_EXAMPLE_MPI
+#include <floe/mpi/decomposition.hpp>
+#endif
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <limits>
+#include <optional>
 #include <type_traits>
 #include <unistd.h>
 
 namespace {
 
+/// The MPI ranks the run is spread over: one without floe::mpi, or without mpirun.
+struct ranks {
+#ifdef FLOE_EXAMPLE_MPI
+    floe::mpi::communicator comm;
+    [[nodiscard]] int size() const noexcept { return comm.size(); }
+    [[nodiscard]] int rank() const noexcept { return comm.rank(); }
+#else
+    [[nodiscard]] static constexpr int size() noexcept { return 1; }
+    [[nodiscard]] static constexpr int rank() noexcept { return 0; }
+#endif
+};
+
 template <class Dim>
-ice::report break_ice(const ice::params& in, Dim dim, const ice::outputs& out, cli::progress_bar& progress) {
+ice::report break_ice(const ice::params& in, Dim dim, const ice::outputs& out, cli::progress_bar& progress,
+                      [[maybe_unused]] const ranks& world) {
     using S = typename Dim::scalar;
     constexpr int D = Dim::dim, up = D - 1;
     using structure = floe::field::walls<floe::contact::hertz>;
@@ -178,9 +200,28 @@ ice::report break_ice(const ice::params& in, Dim dim, const ice::outputs& out, c
     auto& h = r.history;
     h.sheet_size = sheet.count;
     ice::recorder recorder(sim, h, out, lines, in.d);
+    // Over MPI ranks each rank steps its part of the scene (mpi/decomposition.hpp: the parts cut
+    // again as the ice moves, a quarter of the margin at a time) and after each sample every rank
+    // gathers the whole scene into `sim`, measures it and takes the same decisions; rank 0 writes.
+    r.ranks = world.size();
+    r.writes = out.writes;
+#ifdef FLOE_EXAMPLE_MPI
+    std::optional<floe::mpi::distributed_simulation<model>> parts;
+    if (world.size() > 1) parts.emplace(world.comm, sim, 0.5 * in.d);
+#endif
+    const auto advance = [&](std::size_t n) {
+#ifdef FLOE_EXAMPLE_MPI
+        if (parts) {
+            parts->step(n);
+            sim = parts->gather_whole_everywhere();
+            return;
+        }
+#endif
+        sim.step(n);
+    };
     const auto start = std::chrono::steady_clock::now();
     while (sim.time() < in.max_time) {
-        sim.step(per_sample);
+        advance(per_sample);
         const auto& load = walls.load(0);
         const auto pieces = floe::measure::find_pieces(sim);
         const double ride_up = floe::measure::ride_up_mass(sim.particles(), face, walls.point_at(0, sim.time()), r.h) /
@@ -199,6 +240,9 @@ ice::report break_ice(const ice::params& in, Dim dim, const ice::outputs& out, c
         }
         h.sheet_size = pieces.size[main];
         progress(sim.time(), load.force[0] / width, sim.breaks().size());
+#ifdef FLOE_EXAMPLE_MPI
+        if (parts) cli::stop_requested = world.comm.any(cli::stop_requested != 0) ? 1 : 0; // every rank stops, or none
+#endif
         if (!recorder.after_sample()) break; // a stop request: the checkpoint is written
     }
     r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -226,6 +270,13 @@ ice::report break_ice(const ice::params& in, Dim dim, const ice::outputs& out, c
 } // namespace
 
 int main(int argc, char** argv) {
+#ifdef FLOE_EXAMPLE_MPI
+    floe::mpi::environment mpi(argc, argv);
+#endif
+    const ranks world;
+    if (world.rank() != 0) { // rank 0 prints; the others run silently
+        if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) return 3;
+    }
     return cli::guarded_main([&] {
         cli::options o("ice_structure", ice::option_table());
         o.parse(argc, argv); // after the --restart checkpoint's options and a --config file's
@@ -234,14 +285,15 @@ int main(int argc, char** argv) {
             return 0;
         }
         const ice::params in = ice::to_params(o);
-        const ice::outputs out = ice::to_outputs(o);
+        ice::outputs out = ice::to_outputs(o);
+        out.writes = world.rank() == 0;
         cli::progress_bar bar(!o.flag("quiet") && isatty(fileno(stderr)));
         std::signal(SIGINT, cli::request_stop);
         std::signal(SIGTERM, cli::request_stop);
-        const ice::report r = in.dim == 3 ? (in.single ? break_ice(in, floe::sphere3d<float>{}, out, bar)
-                                                       : break_ice(in, floe::sphere3d<double>{}, out, bar))
-                                          : (in.single ? break_ice(in, floe::disk2d<float>{1.0f}, out, bar)
-                                                       : break_ice(in, floe::disk2d<double>{1.0}, out, bar));
+        const ice::report r = in.dim == 3 ? (in.single ? break_ice(in, floe::sphere3d<float>{}, out, bar, world)
+                                                       : break_ice(in, floe::sphere3d<double>{}, out, bar, world))
+                                          : (in.single ? break_ice(in, floe::disk2d<float>{1.0f}, out, bar, world)
+                                                       : break_ice(in, floe::disk2d<double>{1.0}, out, bar, world));
         std::signal(SIGINT, SIG_DFL);
         std::signal(SIGTERM, SIG_DFL);
         bar.done();

@@ -181,6 +181,7 @@ struct outputs {
     std::size_t vtk_every = 100;
     std::string png_dir;     ///< pictures at each crack and at the end, the load against time ("": none)
     const volatile std::sig_atomic_t* stop = nullptr; ///< set by a signal: stop after this sample
+    bool writes = true; ///< whether this process writes the files (over MPI ranks: rank 0 only)
 };
 
 /// A directory an output writes into, created now: one that cannot be is bad input, refused

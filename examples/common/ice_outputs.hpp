@@ -145,7 +145,7 @@ public:
             resumed_ = true;
         }
         cracks_ = history.cracks.size(); // the pictures of these were taken before the checkpoint
-        if (!out.vtk_dir.empty()) {
+        if (!out.vtk_dir.empty() && out.writes) {
             vtk_.emplace(out.vtk_dir, "ice");
             if (resumed_) vtk_->resume(sim.time()); // continues the series the first part wrote
             else vtk_->write(sim);
@@ -159,7 +159,7 @@ public:
         const std::size_t n = h_.record.size();
         if (!out_.png_dir.empty() && h_.cracks.size() > cracks_) {
             cracks_ = h_.cracks.size();
-            snapshot(fmt::format("crack_{:02d}", cracks_));
+            if (out_.writes) snapshot(fmt::format("crack_{:02d}", cracks_));
         }
         if (vtk_ && n % out_.vtk_every == 0) {
             vtk_->write(sim_);
@@ -180,7 +180,7 @@ public:
     void finish(report& r) {
         if (!stopped_) {
             if (vtk_ && sim_.time() != frame_at_) vtk_->write(sim_);
-            if (!out_.png_dir.empty()) {
+            if (!out_.png_dir.empty() && out_.writes) {
                 snapshot("end");
                 (void)write_load_plot(r, out_.png_dir, lines_.title);
             }
@@ -199,7 +199,7 @@ private:
                                          sim_.time(), fx / 1000, lines_.load_unit, sim_.breaks().size()));
     }
     void save(const std::string& path) {
-        floe::io::save_checkpoint(path, floe::io::checkpoint_note{out_.note}, sim_, h_);
+        if (out_.writes) floe::io::save_checkpoint(path, floe::io::checkpoint_note{out_.note}, sim_, h_);
         written_ = path;
         saved_at_ = sim_.step_count();
     }
@@ -221,6 +221,7 @@ private:
 /// and prints its report; returns the exit code: a stopped run writes its record so far (to
 /// --csv, or beside the checkpoint) and ends with 130.
 inline int write_and_report(const cli::options& o, const report& r) {
+    if (!r.writes) return exit_code(r); // another MPI rank than 0: rank 0 writes and prints
     if (r.interrupted) {
         const std::string csv = o.str("csv").empty() ? r.checkpoint_written + ".csv" : o.str("csv");
         write_csv(csv, r);

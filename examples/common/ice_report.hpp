@@ -89,6 +89,8 @@ struct report {
     bool interrupted = false;       ///< stopped by SIGINT or SIGTERM
     bool resumed = false;           ///< started from a --restart checkpoint
     std::string checkpoint_written; ///< the last checkpoint written ("": none)
+    bool writes = true;             ///< this process writes and prints (over MPI ranks: rank 0)
+    int ranks = 1;                  ///< MPI ranks the run was spread over
     [[nodiscard]] const char* unit() const noexcept { return per_width ? "N/m" : "N"; }
 };
 
@@ -166,10 +168,17 @@ inline void write_csv(const std::string& path, const report& r) {
         out << fmt::format("{:.6g},{:.6g},{:.6g},{},{},{:.6g}\n", s.t, s.fx, s.fy, s.broken, s.pieces, s.ride_up);
 }
 
+/// The exit code of a run that ended: 130 stopped on request, 4 the ice never reached the
+/// structure (no load to report), 0 done.
+inline int exit_code(const report& r) {
+    if (r.interrupted) return 130;
+    return r.history.first_contact < 0.0 ? 4 : 0;
+}
+
 inline int print_report(const report& r, bool json) {
     const auto& record = r.history.record;
     const auto& cracks = r.history.cracks;
-    if (r.history.first_contact < 0.0) {
+    if (exit_code(r) == 4) {
         fmt::print(stderr, "error: the ice did not reach the structure within --max-time {} s (gap {} m at {} m/s): no load\n",
                    r.in.max_time, r.in.gap, r.in.speed);
         return 4;

@@ -396,28 +396,36 @@ public:
 
     /// The whole scene as one process holds it now, on rank 0 (collective; the other ranks get
     /// their part back unchanged): its particles in stable-id order, every bond in the scene's
-    /// bond order, the contacts' springs, the break log, the guard.
-    [[nodiscard]] sim_type gather_whole() const {
+    /// bond order, the contacts' springs, the fields' state, the break log, the guard.
+    [[nodiscard]] sim_type gather_whole() const { return gather(false); }
+    /// The same on every rank (collective): what a program that measures the whole scene
+    /// between steps (examples/ice_structure.cpp) reads on every rank, so that every rank takes
+    /// the same decisions. Each rank sends its part to every other.
+    [[nodiscard]] sim_type gather_whole_everywhere() const { return gather(true); }
+
+private:
+    [[nodiscard]] sim_type gather(bool everywhere) const {
         const auto& p = local_.particles();
         const auto& bs = local_.bonds();
-        std::vector<piece> out;
-        for (int q = 0; q < comm_.size(); ++q) out.emplace_back(empty_store(), local_.fields().empty_like());
-        piece& to = out[0];
-        to.owner.assign(plan_.owned.size(), 0);
-        to.particles.append(p, plan_.owned);
-        to.fields.append(local_.fields(), plan_.owned);
+        piece mine(empty_store(), local_.fields().empty_like());
+        mine.owner.assign(plan_.owned.size(), 0);
+        mine.particles.append(p, plan_.owned);
+        mine.fields.append(local_.fields(), plan_.owned);
         for (std::size_t b = 0; b < bs.size(); ++b)
             if (plan_.is_owned[bs.first()[b]] != 0)
-                to.bonds.push(bs, b, bond_key_[b], p.ids()[bs.first()[b]], p.ids()[bs.second()[b]]);
-        for (std::size_t k = 0; k < detached_.size(); ++k) to.bonds.push(detached_, k);
+                mine.bonds.push(bs, b, bond_key_[b], p.ids()[bs.first()[b]], p.ids()[bs.second()[b]]);
+        for (std::size_t k = 0; k < detached_.size(); ++k) mine.bonds.push(detached_, k);
         local_.contact_springs().for_each([&](particle_id a, particle_id b, const auto& xi) {
-            if (plan_.is_owned[p.index_of(a)] != 0) to.push_spring(a, b, xi);
+            if (plan_.is_owned[p.index_of(a)] != 0) mine.push_spring(a, b, xi);
         });
+        std::vector<piece> out;
+        for (int q = 0; q < comm_.size(); ++q)
+            out.push_back(q == 0 || everywhere ? mine : piece(empty_store(), local_.fields().empty_like()));
         auto log = breaks();
         sim_type whole = local_;
         collectively([&] {
             const std::vector<piece> in = swap(out);
-            if (comm_.rank() != 0) return;
+            if (comm_.rank() != 0 && !everywhere) return;
             assembled a = assemble(in);
             install(whole, std::move(a), std::move(log));
             whole.set_guard(guard_every_);
@@ -425,6 +433,7 @@ public:
         return whole;
     }
 
+public:
     /// Writes the whole scene (`gather_whole`) and `extra` to `path` with `note`, as one process
     /// writes its checkpoint (io/checkpoint.hpp), from rank 0 (collective): the file resumes on
     /// any rank count (`load_distributed`) or in one process (`io::load_checkpoint`). A failure
