@@ -64,6 +64,13 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
                 -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
       set_tests_properties(example.${example}.${what} PROPERTIES LABELS examples)
     endforeach()
+    # started as one of several MPI ranks (the launcher's environment): one error line, exit 2
+    add_test(NAME example.${example}.under_mpirun
+      COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_${example}>" "-DARGS=--d,0.02" -DEXPECT=2
+              "-DMATCH=runs in one process: its energy ledger is not spread over MPI ranks"
+              -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
+    set_tests_properties(example.${example}.under_mpirun PROPERTIES LABELS examples
+      ENVIRONMENT "OMPI_COMM_WORLD_SIZE=2;OMPI_COMM_WORLD_RANK=0")
   endforeach()
   # bad input whose error names its cause: name|examples|args|text the error line must hold
   set(floe_named_refusals

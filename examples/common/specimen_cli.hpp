@@ -28,6 +28,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <map>
 #include <stdexcept>
@@ -443,12 +444,33 @@ inline int write_and_report(const options& o, const run::report& r) {
     return print_report(r, o.flag("json"));
 }
 
+/// The size of the MPI launch this process is one rank of, and its rank, from the launcher's
+/// environment (OpenMPI's OMPI_COMM_WORLD_SIZE and _RANK, MPICH's and Intel MPI's PMI_SIZE and
+/// PMI_RANK); 1 and 0 outside one.
+inline long launch_value(const char* openmpi, const char* pmi, long otherwise) {
+    for (const char* name : {openmpi, pmi})
+        if (const char* v = std::getenv(name)) {
+            char* end = nullptr;
+            const long n = std::strtol(v, &end, 10);
+            if (end != v && *end == '\0') return n;
+        }
+    return otherwise;
+}
+
 /// main() of both examples: parses the command line of the test `kind` (--help prints it),
 /// refuses a scene too big for the machine, runs `test(params, outputs, progress)`, which
 /// returns the run::report, writes the outputs and prints the report. Returns the exit code;
 /// what `test` throws ends as guarded_main says.
 template <class Test>
 int specimen_main(int argc, char** argv, floe::scene::test_kind kind, Test&& test) {
+    // launched as several MPI ranks: each would run the whole test alone and print it
+    if (launch_value("OMPI_COMM_WORLD_SIZE", "PMI_SIZE", 1) > 1) {
+        if (launch_value("OMPI_COMM_WORLD_RANK", "PMI_RANK", 0) == 0)
+            fmt::print(stderr, "error: {} runs in one process: its energy ledger is not spread over MPI ranks yet "
+                               "(ice_structure is); run it without mpirun, with --threads for the cores\n",
+                       kind == floe::scene::test_kind::bending ? "three_point_bending" : "uniaxial_compression");
+        return 2;
+    }
     return guarded_main([&] {
         options o(kind);
         o.parse(argc, argv);
