@@ -81,52 +81,45 @@ void check_same(const floe::measure::test_outcome& a, const floe::measure::test_
     CHECK(same(a.first_break, b.first_break));
 }
 
-} // namespace
-
-TEST_CASE("mpi specimen: three-point bending to fracture gives the curve of one process on every rank count") {
-    const floe::mpi::communicator comm;
+/// The test of `make()` run to failure in one process and over the ranks of `comm` with the
+/// constant and the adaptive drive: the same curve and results to the bit; `also(d, serial)`
+/// checks more of the two.
+template <class Model, class Make, class Also>
+void over_ranks(const floe::mpi::communicator& comm, Make make, double margin, Also also) {
     for (const auto mode : {floe::measure::drive_mode::constant, floe::measure::drive_mode::adaptive}) {
         INFO("drive " << (mode == floe::measure::drive_mode::adaptive ? "adaptive" : "constant") << ", rank "
                       << comm.rank() << " of " << comm.size());
         floe::measure::test_options opt;
         opt.sample_interval = 1e-4;
         opt.drive.mode = mode;
-        auto serial = bending();
+        auto serial = make();
         const auto one = floe::measure::run_specimen_test(serial.sim, serial.sp, opt, [](double, double) {});
         REQUIRE(one.failed);
-        auto whole = bending();
-        floe::mpi::distributed_specimen<model> d(comm, std::move(whole.sim), whole.sp, 0.02);
+        auto whole = make();
+        floe::mpi::distributed_specimen<Model> d(comm, std::move(whole.sim), whole.sp, margin);
         const auto many = floe::measure::run_specimen_test(d, whole.sp, opt, [](double, double) {});
         check_same(many, one);
+        also(d, serial);
         if (comm.rank() == 0)
-            MESSAGE(comm.size() << " ranks: P_max " << many.result.p_max << " N, sigma_f " << many.result.strength
+            MESSAGE(comm.size() << " ranks: P_max " << many.result.p_max << " N, strength " << many.result.strength
                                 << " Pa, E_s " << many.result.modulus << " Pa, " << many.curve.back().broken
-                                << " broken, " << many.curve.size() << " samples");
+                                << " broken, " << many.curve.size() << " samples, " << d.distributed().redistributions()
+                                << " cuts");
     }
 }
 
+} // namespace
+
+TEST_CASE("mpi specimen: three-point bending to fracture gives the curve of one process on every rank count") {
+    over_ranks<model>(floe::mpi::communicator{}, bending, 0.02, [](const auto&, const auto&) {});
+}
+
 TEST_CASE("mpi specimen: uniaxial compression between platens gives the curve of one process on every rank count") {
-    const floe::mpi::communicator comm;
-    for (const auto mode : {floe::measure::drive_mode::constant, floe::measure::drive_mode::adaptive}) {
-        INFO("drive " << (mode == floe::measure::drive_mode::adaptive ? "adaptive" : "constant") << ", rank "
-                      << comm.rank() << " of " << comm.size());
-        floe::measure::test_options opt;
-        opt.sample_interval = 1e-4;
-        opt.drive.mode = mode;
-        auto serial = compression(0.5);
-        const auto one = floe::measure::run_specimen_test(serial.sim, serial.sp, opt, [](double, double) {});
-        REQUIRE(one.failed);
-        auto whole = compression(0.5);
-        floe::mpi::distributed_specimen<platen_model> d(comm, std::move(whole.sim), whole.sp, 0.005);
-        const auto many = floe::measure::run_specimen_test(d, whole.sp, opt, [](double, double) {});
-        check_same(many, one);
-        const auto& top = d.field<walls>().statistics(whole.sp.top_platen);
-        const auto& top1 = serial.sim.field<walls>().statistics(serial.sp.top_platen);
-        CHECK(same(top.lowest[1], top1.lowest[1]));
-        CHECK(top.evaluations == top1.evaluations);
-        if (comm.rank() == 0)
-            MESSAGE(comm.size() << " ranks: sigma_c " << many.result.strength << " Pa, E_s " << many.result.modulus
-                                << " Pa, " << many.curve.back().broken << " broken, " << many.curve.size()
-                                << " samples, " << d.distributed().redistributions() << " cuts");
-    }
+    over_ranks<platen_model>(floe::mpi::communicator{}, [] { return compression(0.5); }, 0.005,
+                             [](const auto& d, const auto& serial) {
+                                 const auto& top = d.template field<walls>().statistics(serial.sp.top_platen);
+                                 const auto& top1 = serial.sim.template field<walls>().statistics(serial.sp.top_platen);
+                                 CHECK(same(top.lowest[1], top1.lowest[1]));
+                                 CHECK(top.evaluations == top1.evaluations);
+                             });
 }
