@@ -52,36 +52,42 @@ inline sim_type cloud(int n) {
     return sim;
 }
 
-/// Position, velocity, force, spin and torque of every particle, by stable id.
-inline constexpr int state_width = 8;
-
-inline std::vector<double> serial_state(const sim_type& s) {
-    const auto& p = s.particles();
-    std::vector<double> out(p.size() * state_width);
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        double* o = out.data() + std::size_t(p.ids()[i]) * state_width;
-        for (int c = 0; c < 2; ++c) {
-            o[c] = p.x(c)[i];
-            o[2 + c] = p.v(c)[i];
-            o[4 + c] = p.f(c)[i];
-        }
-        o[6] = p.omega(0)[i];
-        o[7] = p.torque(0)[i];
+/// Position, velocity, force, spin, torque and orientation of a particle of dimension Dim: the
+/// numbers the tests compare, and where they go.
+template <class Dim>
+inline constexpr int state_width = 3 * Dim::dim + 2 * Dim::rot_dim + Dim::orient_dim;
+template <class Store>
+void state_of(const Store& p, std::size_t i, double* o) {
+    using Dim = typename Store::dimension_type;
+    constexpr int D = Dim::dim, R = Dim::rot_dim, Q = Dim::orient_dim;
+    for (int c = 0; c < D; ++c) {
+        o[c] = double(p.x(c)[i]);
+        o[D + c] = double(p.v(c)[i]);
+        o[2 * D + c] = double(p.f(c)[i]);
     }
+    for (int c = 0; c < R; ++c) {
+        o[3 * D + c] = double(p.omega(c)[i]);
+        o[3 * D + R + c] = double(p.torque(c)[i]);
+    }
+    for (int c = 0; c < Q; ++c) o[3 * D + 2 * R + c] = double(p.orientation(c)[i]);
+}
+
+/// The state of every particle of one process, by stable id.
+template <class Model>
+std::vector<double> serial_state(const floe::simulation<Model>& s) {
+    const auto& p = s.particles();
+    constexpr int K = state_width<typename floe::simulation<Model>::dimension>;
+    std::vector<double> out(p.size() * K);
+    for (std::size_t i = 0; i < p.size(); ++i) state_of(p, i, out.data() + std::size_t(p.ids()[i]) * K);
     return out;
 }
 
-inline std::vector<double> distributed_state(const distributed& ds) {
+/// The same gathered from the owners on the ranks.
+template <class Model>
+std::vector<double> distributed_state(const floe::mpi::distributed_simulation<Model>& ds) {
     const auto& p = ds.local().particles();
-    return ds.gather_by_id<state_width>([&](std::size_t i, auto& o) {
-        for (int c = 0; c < 2; ++c) {
-            o[std::size_t(c)] = p.x(c)[i];
-            o[std::size_t(2 + c)] = p.v(c)[i];
-            o[std::size_t(4 + c)] = p.f(c)[i];
-        }
-        o[6] = p.omega(0)[i];
-        o[7] = p.torque(0)[i];
-    });
+    constexpr int K = state_width<typename floe::simulation<Model>::dimension>;
+    return ds.template gather_by_id<K>([&](std::size_t i, auto& o) { state_of(p, i, o.data()); });
 }
 
 /// Numbers that differ in any bit (a length mismatch counts every number).

@@ -2,9 +2,10 @@
 // Scenes with fields that the MPI tests compare, each small and loaded fast so that it touches
 // its walls and (where it has bonds) breaks within a short run: level ice floating in water,
 // pushed by a sloping structure against a back wall; a bonded block pressed between two rigid
-// platens; a column of loose disks that collapses under gravity in a box of three walls. With
-// them the state of every particle by stable id, from one process or gathered from the ranks,
-// and the walls' loads and statistics compared bit for bit.
+// platens; a column of loose disks that collapses under gravity in a box of three walls; in 3D,
+// a level-ice sheet of spheres in water pushed by an upward-breaking cone against a back wall.
+// With them the state of every particle by stable id, from one process or gathered from the
+// ranks, and the walls' loads and statistics compared bit for bit.
 #pragma once
 
 #include "beam_state.hpp"
@@ -17,6 +18,7 @@
 #include <floe/scene/level_ice.hpp>
 #include <floe/scene/specimen.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -33,6 +35,10 @@ using walls = floe::field::walls<floe::contact::hertz>;
 using ice_model = floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::parallel_bond,
                               floe::integrate::velocity_verlet, floe::field::water, walls>;
 using ice_sim = floe::simulation<ice_model>;
+/// 3D ice, water and a cone (examples/ice_structure.cpp, --dim 3 --structure cone).
+using ice3_model = floe::model<floe::sphere3d<double>, floe::contact::hertz, floe::bond::parallel_bond,
+                               floe::integrate::velocity_verlet, floe::field::water, walls>;
+using ice3_sim = floe::simulation<ice3_model>;
 /// A bonded block between platens.
 using press_model = floe::model<floe::disk2d<double>, floe::contact::hertz, floe::bond::parallel_bond,
                                 floe::integrate::velocity_verlet, walls>;
@@ -75,6 +81,58 @@ inline ice_sim ice_sheet(double speed = 2.0, double gap = 0.0) {
     back.point = {sheet.back, 0.0, 0.0};
     back.normal = {1.0, 0.0, 0.0};
     back.material = face.material;
+    w.add(back);
+    sim.set_time_step(0.4 * sim.critical_time_step());
+    return sim;
+}
+
+/// A 3D sheet of level ice h_i = 0.1 m thick (2 close-packed layers at d = 50 mm, h = 91 mm),
+/// 0.5 m long (x) and 0.6 m wide (y, 14 rows), 266 spheres bonded to give E = 2 GPa and sigma_f =
+/// 0.6 MPa (scene::calibrated_bond at the lattice's h/d), floating at its draft under gravity in
+/// still water. Wall 0: a steel upward-breaking cone at 45 degrees, 0.3 m across at the water
+/// line, its axis on the sheet's centre line, its surface at the height of the sheet's underside
+/// `gap` ahead of the sheet's front edge, moving into the ice at `speed`. The nearest sphere lies
+/// some 16 mm (along x) behind a surface through that lowest front corner, so the default gap of
+/// -12 mm leaves it 3 mm from the cone. Wall 1: a fixed vertical wall against the sheet's far
+/// end. At 0.4 of the critical time step.
+inline ice3_sim ice_cone(double speed = 2.0, double gap = -0.012) {
+    const double h_ice = 0.1, d = 0.05, angle = std::numbers::pi / 4, cone_radius = 0.15;
+    const std::size_t layers = floe::scene::layers_for_thickness(h_ice, d);
+    const auto bond = floe::scene::calibrated_bond(3, 2e9, 0.6e6, floe::scene::hcp_thickness(layers, d) / d);
+    ice3_sim sim{floe::sphere3d<double>{}, floe::contact::hertz{{.restitution = 0.3, .friction = 0.1}},
+                 floe::bond::parallel_bond{bond}};
+    floe::scene::level_ice_spec spec;
+    spec.thickness = h_ice;
+    spec.length = 0.5;
+    spec.width = 0.6;
+    spec.d = d;
+    spec.material = sim.add_material({900.0, 2e9, 0.3});
+    spec.hold_far_end = false; // the back wall holds it
+    const auto sheet = floe::scene::build_level_ice(sim, spec);
+    sim.set_gravity({0.0, 0.0, -9.81});
+    sim.field<floe::field::water>() = floe::field::water(floe::field::water::parameters{});
+    auto& w = sim.field<walls>();
+    w.set_law(floe::contact::hertz{{.restitution = 0.3, .friction = 0.1}});
+    const auto& p = sim.particles();
+    double y_lo = 1e300, y_hi = -1e300;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        y_lo = std::min(y_lo, double(p.x(1)[i]));
+        y_hi = std::max(y_hi, double(p.x(1)[i]));
+    }
+    floe::field::rigid_wall cone;
+    cone.shape = floe::field::wall_shape::cone;
+    cone.radius = cone_radius;
+    cone.angle = angle;
+    // the surface's x at the water line (z = 0) on the centre line; the axis is a radius behind it
+    const double waterline = sheet.front + gap - sheet.bottom / std::tan(angle);
+    cone.point = {waterline + cone_radius, 0.5 * (y_lo + y_hi), 0.0};
+    cone.velocity = {-speed, 0.0, 0.0};
+    cone.material = {7850.0, 200e9, 0.3};
+    w.add(cone);
+    floe::field::rigid_wall back;
+    back.point = {sheet.back, 0.0, 0.0};
+    back.normal = {1.0, 0.0, 0.0};
+    back.material = cone.material;
     w.add(back);
     sim.set_time_step(0.4 * sim.critical_time_step());
     return sim;
@@ -134,40 +192,6 @@ inline box_sim dam_break(int across = 8, int up = 30) {
     w.add(wall);
     sim.set_time_step(0.3 * sim.critical_time_step());
     return sim;
-}
-
-/// Position, velocity, force, spin and torque of every particle (state_width numbers), by stable
-/// id, in one process.
-template <class Model>
-std::vector<double> serial_state(const floe::simulation<Model>& s) {
-    const auto& p = s.particles();
-    std::vector<double> out(p.size() * state_width);
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        double* o = out.data() + std::size_t(p.ids()[i]) * state_width;
-        for (int c = 0; c < 2; ++c) {
-            o[c] = p.x(c)[i];
-            o[2 + c] = p.v(c)[i];
-            o[4 + c] = p.f(c)[i];
-        }
-        o[6] = p.omega(0)[i];
-        o[7] = p.torque(0)[i];
-    }
-    return out;
-}
-
-/// The same gathered from the owners on the ranks.
-template <class Model>
-std::vector<double> distributed_state(const floe::mpi::distributed_simulation<Model>& ds) {
-    const auto& p = ds.local().particles();
-    return ds.template gather_by_id<state_width>([&](std::size_t i, auto& o) {
-        for (int c = 0; c < 2; ++c) {
-            o[std::size_t(c)] = p.x(c)[i];
-            o[std::size_t(2 + c)] = p.v(c)[i];
-            o[std::size_t(4 + c)] = p.f(c)[i];
-        }
-        o[6] = p.omega(0)[i];
-        o[7] = p.torque(0)[i];
-    });
 }
 
 /// Doubles of the walls' loads (force, moment) and statistics (peak, lowest, sum) that differ in

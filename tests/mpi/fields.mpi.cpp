@@ -1,16 +1,19 @@
 // SPDX-License-Identifier: MIT
 // Models with fields (field/walls.hpp, field/water.hpp) over the ranks (mpi/decomposition.hpp):
 // level ice in water pushed by a sloping structure until it breaks, a bonded block pressed
-// between platens until it shatters, and a granular column collapsing in a box of walls, each
-// cut again as it moves, keep the bits of one process on every rank count: the state of every
-// particle, the break log, the bond counts, and every wall's load (force, moment, contacts) and
-// statistics on every rank. A checkpoint of the ice written on the ranks half-way resumes on
-// every rank count, and in one process, with the bits of the run that was never interrupted.
+// between platens until it shatters, a granular column collapsing in a box of walls, and in 3D a
+// sheet of level ice broken by an upward-breaking cone, each cut again as it moves, keep the bits
+// of one process on every rank count: the state of every particle, the break log, the bond
+// counts, and every wall's load (force, moment, contacts) and statistics on every rank. A
+// checkpoint of the ice written on the ranks half-way resumes on every rank count, and in one
+// process, with the bits of the run that was never interrupted.
 #include "field_scenes.hpp"
 
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -89,6 +92,39 @@ TEST_CASE("mpi fields: level ice in water, pushed by a sloping structure until i
     CHECK(face_contacts > 0);
     CHECK(back_contacts > 0);
     CHECK(face.peak[0] > 1e3); // the ice pushed the face
+    CHECK(whole.breaks().size() > 10);
+}
+
+TEST_CASE("mpi fields: 3D level ice in water, broken by an upward-breaking cone, has the bits of one process") {
+    const floe::mpi::communicator comm;
+    // 266 spheres, 1081 bonds; the cone at 2 m/s (6.6 um a step) meets the nearest sphere after
+    // some 670 steps and breaks bonds from step 780, meets the sheet again and breaks more, 123
+    // bonds by step 6000, bearing on up to 3 spheres at once near the end; the sheet is wider
+    // than long, so the first cut runs along it near the cone's axis and the cone's contacts lie
+    // on both sides of it; with a margin of 5 mm the parts are cut again every few hundred steps
+    ice3_sim whole = ice_cone();
+    dsim<ice3_model> ds(comm, ice_cone(), 0.005);
+    std::size_t cone_contacts = 0;
+    std::array<double, 3> moment{}; // the largest |M| about each axis at the ends of the rounds
+    for (int round = 0; round < 24; ++round) {
+        whole.step(250);
+        ds.step(250);
+        check_round(ds, whole);
+        const auto& load = whole.field<walls>().load(0);
+        cone_contacts = std::max(cone_contacts, load.contacts);
+        for (std::size_t k = 0; k < 3; ++k) moment[k] = std::max(moment[k], std::abs(load.moment[k]));
+    }
+    const auto& cone = whole.field<walls>().statistics(0);
+    MESSAGE("rank " << comm.rank() << " of " << comm.size() << ": " << ds.redistributions() << " cuts; up to "
+                    << cone_contacts << " contacts with the cone; peak cone load " << cone.peak[0] << " N along, "
+                    << -cone.lowest[2] << " N down; |M| up to " << moment[0] << ", " << moment[1] << ", " << moment[2]
+                    << " N m; " << whole.breaks().size() << " breaks of " << whole.bonds().size());
+    CHECK(ds.redistributions() >= 2);
+    CHECK(cone_contacts > 0);
+    CHECK(cone.peak[0] > 1e3);    // the ice pushed the cone back
+    CHECK(cone.lowest[2] < -1e3); // and down: the cone lifts the ice
+    CHECK(moment[0] > 0.0);       // a moment about each horizontal axis
+    CHECK(moment[1] > 0.0);
     CHECK(whole.breaks().size() > 10);
 }
 

@@ -180,20 +180,6 @@ sim3 block3() {
         floe::scene::test_kind::compression, 0.02);
 }
 
-/// Position, velocity, force, spin, torque and orientation of every sphere, by stable id.
-constexpr int width3 = 19;
-template <class Store>
-void state3(const Store& p, std::size_t i, double* o) {
-    for (int c = 0; c < 3; ++c) {
-        o[c] = p.x(c)[i];
-        o[3 + c] = p.v(c)[i];
-        o[6 + c] = p.f(c)[i];
-        o[9 + c] = p.omega(c)[i];
-        o[12 + c] = p.torque(c)[i];
-    }
-    for (int c = 0; c < 4; ++c) o[15 + c] = p.orientation(c)[i];
-}
-
 } // namespace
 
 TEST_CASE("mpi migration: the 3D compression block, cut again as it is pressed, has the bits of one process") {
@@ -204,11 +190,7 @@ TEST_CASE("mpi migration: the 3D compression block, cut again as it is pressed, 
     for (int round = 0; round < 4; ++round) {
         whole.step(400);
         ds.step(400);
-        const auto& p = ds.local().particles();
-        const auto got = ds.gather_by_id<width3>([&](std::size_t i, auto& o) { state3(p, i, o.data()); });
-        std::vector<double> want(n * width3);
-        for (std::size_t i = 0; i < n; ++i) state3(whole.particles(), i, want.data() + whole.particles().ids()[i] * width3);
-        CHECK(differing_bits(got, want) == 0);
+        CHECK(differing_bits(distributed_state(ds), serial_state(whole)) == 0);
         CHECK(differing_breaks(ds.breaks(), whole.breaks()) == 0);
         CHECK(ds.comm().sum(ds.owned().size()) == n);
         CHECK(ds.bond_count() == whole.bonds().size());
