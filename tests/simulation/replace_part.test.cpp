@@ -4,6 +4,7 @@
 // contact springs (simulation::contact_springs, sim::spring_carry::add) and put back together
 // with simulation::replace_part steps on with the bits of the scene that was never taken apart.
 #include <floe/floe.hpp>
+#include <floe/io/archive.hpp>
 
 #include <doctest/doctest.h>
 
@@ -250,4 +251,27 @@ TEST_CASE("fields: rows out of range and other walls are refused") {
     const std::vector<std::uint32_t> first{0};
     auto theirs = other.fields().empty_like();
     CHECK_THROWS_WITH_AS(theirs.append(sim.fields(), first), doctest::Contains("other walls"), floe::invalid_argument);
+}
+
+TEST_CASE("particle_store serialize_rows: a part's bytes follow its rows, not its ids, and the id map is rebuilt") {
+    sim_type sim{floe::disk2d<double>{0.07}, floe::contact::hertz{}, floe::bond::parallel_bond{}};
+    sim.add_material({920.0, 1e9, 0.3});
+    for (int k = 0; k < 20000; ++k) sim.add_particle({.position = {0.02 * k, 0.0}, .radius = 0.01});
+    sim_type::store_type part = sim.particles();
+    const std::vector<std::uint32_t> rows{19998, 3};
+    part.select(rows);
+    floe::io::byte_writer with_map, rows_only;
+    with_map(part);
+    part.serialize_rows(rows_only);
+    CHECK(with_map.bytes().size() > 80000);  // the id map: 4 bytes for each id up to 19998
+    CHECK(rows_only.bytes().size() < 2000); // two particles' fields
+    sim_type::store_type back(part.dimension());
+    floe::io::byte_reader r(rows_only.bytes(), "a part");
+    back.serialize_rows(r);
+    REQUIRE(back.size() == 2);
+    CHECK(back.index_of(19998) == 0);
+    CHECK(back.index_of(3) == 1);
+    CHECK(back.find(4) == sim_type::store_type::npos);
+    CHECK(back.x(0)[0] == part.x(0)[0]);
+    CHECK(back.materials().size() == 1);
 }

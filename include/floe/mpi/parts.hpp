@@ -83,7 +83,8 @@ struct piece {
     }
     template <class Archive>
     void serialize(Archive& ar) {
-        ar(particles)(fields)(owner)(bonds)(spring_a)(spring_b)(spring_xi);
+        particles.serialize_rows(ar); // without the id map: bytes in proportion to the rows
+        ar(fields)(owner)(bonds)(spring_a)(spring_b)(spring_xi);
     }
 };
 

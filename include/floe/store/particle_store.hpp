@@ -320,6 +320,33 @@ public:
         }
     }
 
+    /// Every field but the map from stable ids to indices, which loading rebuilds from the
+    /// ids: the store as a part of a scene moves between ranks (mpi/parts.hpp), its bytes
+    /// proportional to its particles however large their ids are. Loading throws `floe::io`'s
+    /// reader error (through `ar.fail`) when the fields disagree in length or an id repeats.
+    template <class Archive>
+    void serialize_rows(Archive& ar) {
+        ar(dim_)(x_)(v_)(f_)(w_)(t_)(q_)(radius_)(mass_)(inertia_)(inv_mass_)(inv_inertia_);
+        ar(material_)(motion_)(id_)(materials_);
+        if constexpr (Archive::loading) {
+            const std::size_t n = radius_.size();
+            bool same = mass_.size() == n && inertia_.size() == n && inv_mass_.size() == n &&
+                        inv_inertia_.size() == n && material_.size() == n && motion_.size() == n && id_.size() == n;
+            for (const auto* c : {&x_, &v_, &f_}) for (const auto& a : *c) same = same && a.size() == n;
+            for (const auto* c : {&w_, &t_}) for (const auto& a : *c) same = same && a.size() == n;
+            for (const auto& a : q_) same = same && a.size() == n;
+            for (std::size_t i = 0; same && i < n; ++i) same = material_[i] < materials_.size();
+            if (!same) ar.fail("corrupt: the particle fields disagree");
+            particle_id top = 0;
+            for (const particle_id id : id_) top = std::max(top, id);
+            index_of_.assign(n == 0 ? 0 : std::size_t(top) + 1, unknown);
+            for (std::size_t i = 0; i < n; ++i) {
+                if (index_of_[id_[i]] != unknown) ar.fail("corrupt: a particle id repeats");
+                index_of_[id_[i]] = static_cast<std::uint32_t>(i);
+            }
+        }
+    }
+
 private:
     template <int N, class Arr>
     static Eigen::Matrix<S, N, 1> gather(const Arr& a, std::size_t i) noexcept {
