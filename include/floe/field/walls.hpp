@@ -53,6 +53,7 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace floe::field {
@@ -340,26 +341,44 @@ public:
         constexpr int H = contact::history_size_of<Law, D, R>;
         constexpr std::size_t K = std::size_t(D + M);
         const std::size_t nw = walls_.size();
-        rows_.clear();
-        for (std::size_t w = 0; w < nw; ++w)
-            for (std::size_t i = 0; i < n_; ++i) {
-                const double* st = state_.data() + (w * n_ + i) * stride_;
-                if (st[stride_ - 1] == 0.0 || !sum.counts(i)) continue;
-                rows_.push_back(double(w));
-                rows_.push_back(double(p.ids()[i]));
-                rows_.insert(rows_.end(), st + H, st + H + D);                    // the force
-                rows_.insert(rows_.end(), st + H + D + R + 1, st + H + D + R + 1 + M); // the moment
-            }
-        totals_.resize(nw * K);
-        counts_.resize(nw);
-        sum.total(nw, K, rows_, totals_, counts_);
+        // one process: added up as the rows are read (what particle_order_sum does with them)
+        constexpr bool here = std::is_same_v<std::remove_cvref_t<Sum>, particle_order_sum>;
+        std::vector<double> rows, totals; // over the ranks: the contacts' rows, each wall's totals
+        std::vector<std::uint64_t> counts;
+        if constexpr (!here) {
+            for (std::size_t w = 0; w < nw; ++w)
+                for (std::size_t i = 0; i < n_; ++i) {
+                    const double* st = state_.data() + (w * n_ + i) * stride_;
+                    if (st[stride_ - 1] == 0.0 || !sum.counts(i)) continue;
+                    rows.push_back(double(w));
+                    rows.push_back(double(p.ids()[i]));
+                    rows.insert(rows.end(), st + H, st + H + D);                        // the force
+                    rows.insert(rows.end(), st + H + D + R + 1, st + H + D + R + 1 + M); // the moment
+                }
+            totals.resize(nw * K);
+            counts.resize(nw);
+            sum.total(nw, K, rows, totals, counts);
+        }
         for (std::size_t w = 0; w < nw; ++w) {
             wall_load l;
-            l.contacts = std::size_t(counts_[w]);
-            for (int k = 0; k < D; ++k) l.force[std::size_t(k)] = totals_[w * K + std::size_t(k)];
-            if constexpr (M == 1) l.moment[2] = totals_[w * K + std::size_t(D)];
-            else
-                for (int k = 0; k < 3; ++k) l.moment[std::size_t(k)] = totals_[w * K + std::size_t(D + k)];
+            if constexpr (here) {
+                for (std::size_t i = 0; i < n_; ++i) {
+                    const double* st = state_.data() + (w * n_ + i) * stride_;
+                    if (st[stride_ - 1] == 0.0) continue;
+                    ++l.contacts;
+                    for (int k = 0; k < D; ++k) l.force[std::size_t(k)] += st[H + k];
+                    const double* moment = st + H + D + R + 1;
+                    if constexpr (M == 1) l.moment[2] += moment[0];
+                    else
+                        for (int k = 0; k < 3; ++k) l.moment[std::size_t(k)] += moment[k];
+                }
+            } else {
+                l.contacts = std::size_t(counts[w]);
+                for (int k = 0; k < D; ++k) l.force[std::size_t(k)] = totals[w * K + std::size_t(k)];
+                if constexpr (M == 1) l.moment[2] = totals[w * K + std::size_t(D)];
+                else
+                    for (int k = 0; k < 3; ++k) l.moment[std::size_t(k)] = totals[w * K + std::size_t(D + k)];
+            }
             loads_[w] = l;
             auto& s = stats_[w];
             for (std::size_t k = 0; k < 3; ++k) {
@@ -463,9 +482,6 @@ private:
     std::vector<std::array<double, 3>> now_;
     std::vector<pair_moduli<double>> moduli_;
     std::size_t materials_ = 0;
-    // scratch of `commit`: the contacts' rows, the totals and the contacts of each wall
-    std::vector<double> rows_, totals_;
-    std::vector<std::uint64_t> counts_;
 };
 
 } // namespace floe::field
