@@ -320,7 +320,9 @@ public:
     void step(std::size_t n = 1) { step_with(n, no_hook{}); }
     /// Advances `n` steps as `step` does, calling `between(particles())` in each step after the
     /// integrator's first half (the drift) and before the forces: where a distributed step brings
-    /// its ghosts up to date (mpi/decomposition.hpp). With a hook the step runs on one thread.
+    /// its ghosts up to date (mpi/decomposition.hpp). A hook with `field_sum()` also gives the sum
+    /// of the fields' totals (concepts/field.hpp: a wall's load over the ranks in stable-id
+    /// order). With a hook the step runs on one thread.
     template <class Between>
     void step_with(std::size_t n, Between&& between) {
         if (!(clock_.dt > 0.0)) throw invalid_argument("time step is not set (call set_time_step first)");
