@@ -203,7 +203,6 @@ ice::report break_ice(const ice::params& in, Dim dim, const ice::outputs& out, c
     // Over MPI ranks each rank steps its part of the scene (mpi/decomposition.hpp: the parts cut
     // again as the ice moves, a quarter of the margin at a time) and after each sample every rank
     // gathers the whole scene into `sim`, measures it and takes the same decisions; rank 0 writes.
-    r.ranks = world.size();
     r.writes = out.writes;
 #ifdef FLOE_EXAMPLE_MPI
     std::optional<floe::mpi::distributed_simulation<model>> parts;

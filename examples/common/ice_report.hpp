@@ -90,7 +90,6 @@ struct report {
     bool resumed = false;           ///< started from a --restart checkpoint
     std::string checkpoint_written; ///< the last checkpoint written ("": none)
     bool writes = true;             ///< this process writes and prints (over MPI ranks: rank 0)
-    int ranks = 1;                  ///< MPI ranks the run was spread over
     [[nodiscard]] const char* unit() const noexcept { return per_width ? "N/m" : "N"; }
 };
 
