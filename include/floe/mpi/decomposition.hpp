@@ -53,6 +53,7 @@
 #include <floe/mpi/halo.hpp>
 #include <floe/mpi/id_order_sum.hpp>
 #include <floe/mpi/parts.hpp>
+#include <floe/mpi/plan.hpp>
 #include <floe/mpi/rcb.hpp>
 #include <floe/parallel/ghosts.hpp>
 #include <floe/parallel/rcb.hpp>
@@ -99,7 +100,7 @@ public:
     distributed_simulation(const communicator& comm, sim_type whole, double margin)
         : comm_(comm), local_(std::move(whole)) {
         local_.set_skin(local_.skin()); // every part lists its pairs with the whole scene's skin
-        plan_ = make_plan(comm_, local_, margin);
+        plan_ = parts::make_plan(comm_, local_, margin);
         const auto& p = local_.particles();
         std::vector<std::uint8_t> kept(p.size(), 0), owned(p.size(), 0);
         for (const std::uint32_t i : plan_.local) kept[i] = 1;
@@ -258,11 +259,11 @@ public:
         double longest = 0.0;
         for (std::size_t b = 0; b < bs.size(); ++b)
             if (bs.alive()[b] != 0 && slot[bs.first()[b]] != none)
-                longest = std::max(longest, distance(p, bs.first()[b], bs.second()[b]));
+                longest = std::max(longest, parts::bond_length(p, bs.first()[b], bs.second()[b]));
         longest = comm_.max(longest);
         const double r_max = comm_.max(double(p.max_radius()));
         const auto part = rcb_partition<D>(comm_, xs, w, ranks);
-        require_weights(part, comm_.sum(no));
+        parts::require_weights(part, comm_.sum(no));
         const double reach = parallel::ghost_reach(r_max, double(local_.skin()), longest) + plan_.margin;
         // which ranks need each local particle (owned and ghosts: a bond's or pair's far end),
         // among the ranks whose box is near this rank's particles at all
@@ -457,16 +458,7 @@ public:
 private:
     static constexpr std::uint32_t none = 0xffffffffu;
 
-    struct plan {
-        std::vector<std::uint32_t> local;             // at the set-up: whole-scene indices kept here, increasing
-        std::vector<std::uint32_t> owned;             // local indices of the owned ones
-        std::vector<std::uint8_t> is_owned;           // by local index
-        std::vector<int> owner;                       // by local index
-        std::vector<parallel::box<D>> boxes;
-        double reach = 0.0;
-        double margin = 0.0;
-        std::size_t id_count = 0;
-    };
+    using plan = parts::plan<D>;
 
     /// The step's hook (`simulation::step_with`): the ghosts brought up to date between the drift
     /// and the forces, the fields' totals summed over the ranks in stable-id order.
@@ -569,14 +561,6 @@ private:
         for (int c = 0; c < D; ++c) x[std::size_t(c)] = double(p.x(c)[i]);
         return x;
     }
-    [[nodiscard]] static double distance(const store_type& p, std::size_t i, std::size_t j) {
-        double d2 = 0.0;
-        for (int c = 0; c < D; ++c) {
-            const double d = double(p.x(c)[j]) - double(p.x(c)[i]);
-            d2 += d * d;
-        }
-        return std::sqrt(d2);
-    }
 
     /// 1 + the intact bonds of each owned particle (`slot`: its number among the owned, by local index).
     [[nodiscard]] std::vector<std::uint64_t> owned_weights(const std::vector<std::uint32_t>& slot) const {
@@ -608,60 +592,6 @@ private:
         return n;
     }
 
-    void require_weights(const parallel::partition<D>& part, std::uint64_t n) const {
-        for (std::size_t q = 0; q < part.weight.size(); ++q)
-            if (part.weight[q] == 0)
-                throw invalid_argument(std::to_string(part.weight.size()) + " ranks are more than this scene of " +
-                                       std::to_string(n) + " particles can be cut into: part " + std::to_string(q) +
-                                       " holds none");
-    }
-
-    plan make_plan(const communicator& comm, const sim_type& whole, double margin) const {
-        if (!std::isfinite(margin) || margin < 0.0)
-            throw invalid_argument("decomposition margin must be a finite number >= 0, got " +
-                                   floe::detail::format_value(margin));
-        const auto& p = whole.particles();
-        const std::size_t n = p.size();
-        if (n == 0) throw invalid_argument("the scene is empty: add particles before distributing it");
-        for (std::size_t i = 1; i < n; ++i)
-            if (p.ids()[i] <= p.ids()[i - 1])
-                throw invalid_argument("distribute a scene whose particles are in increasing stable id (sort_particles "
-                                       "reorders them; distribute before it)");
-        std::array<std::vector<double>, std::size_t(D)> x;
-        std::array<std::span<const double>, std::size_t(D)> xs;
-        for (int c = 0; c < D; ++c) {
-            x[std::size_t(c)].assign(p.x(c).begin(), p.x(c).end());
-            xs[std::size_t(c)] = x[std::size_t(c)];
-        }
-        std::vector<std::uint64_t> w(n, 1);
-        double longest = 0.0;
-        if constexpr (sim_type::has_bonds) {
-            const auto& bs = whole.bonds();
-            for (std::size_t b = 0; b < bs.size(); ++b) {
-                if (bs.alive()[b] == 0) continue;
-                ++w[bs.first()[b]];
-                ++w[bs.second()[b]];
-                longest = std::max(longest, distance(p, bs.first()[b], bs.second()[b]));
-            }
-        }
-        const int ranks = comm.size(), me = comm.rank();
-        const auto part = parallel::rcb_partition<D>(xs, w, ranks);
-        require_weights(part, n);
-        plan out;
-        out.margin = margin;
-        out.reach = parallel::ghost_reach(double(p.max_radius()), double(whole.skin()), longest) + margin;
-        out.boxes = part.boxes;
-        for (const particle_id id : p.ids()) out.id_count = std::max(out.id_count, std::size_t(id) + 1);
-        const auto ghosts = parallel::ghost_sets<D>(xs, part, out.reach);
-        std::vector<std::uint32_t> keep;
-        for (std::size_t i = 0; i < n; ++i)
-            if (part.part[i] == me) keep.push_back(std::uint32_t(i));
-        keep.insert(keep.end(), ghosts[std::size_t(me)].begin(), ghosts[std::size_t(me)].end());
-        std::sort(keep.begin(), keep.end());
-        for (const std::uint32_t i : keep) out.owner.push_back(part.part[i]); // owned, send, recv: restart_plan
-        out.local = std::move(keep);
-        return out;
-    }
 
     /// Every rank stops with the same error when a particle anywhere has moved more than half the
     /// margin since the last cut; with migration on, a particle that has moved a quarter of it
