@@ -76,6 +76,12 @@ public:
     static constexpr bool has_fields = !field_set::empty;
     /// Whether the model keeps the energy ledger (`floe::track_energy`).
     static constexpr bool tracks_energy = Model::energy_tracking::enabled;
+    /// What each touching pair carries by its particles' stable ids when the particles are cut
+    /// down or replaced (`keep_particles`, `replace_part`): the law's history, and with the
+    /// energy ledger its memory of the pair (the tangential force and couple, which turn with the
+    /// pair's orientation, then the dashpot's force and the springs' energy, which do not).
+    using contact_carry = sim::spring_carry<scalar, history_size + (tracks_energy ? dim + couple_dim + 2 : 0),
+                                            tracks_energy ? 2 : 0>;
 
     explicit simulation(dimension dim, contact_law contact = {}, bond_law bond = {})
         : store_(dim), contact_(contact), bond_(bond) {}
@@ -187,6 +193,7 @@ public:
         sim::spring_carry<scalar, history_size> springs;
         if constexpr (has_contacts) springs.take(store_.ids(), contacts_.list, contacts_.history, n);
         const auto order = sim::morton_order(store_);
+        if constexpr (tracks_energy) ledger_.set_counted({}); // a whole scene's order: every row
         store_.permute(order);
         if constexpr (has_fields) fields_.permute(order);
         if constexpr (has_bonds) bonds_.store.renumber(sim::inverse_order(order), bond::swap_parity_of<bond_law, D>);
@@ -203,17 +210,15 @@ public:
     /// drops the rest: a rank's part of a scene in a domain decomposition (mpi/decomposition.hpp).
     /// The kept particles keep their order, stable ids and state, the kept bonds their order and
     /// state, the touching pairs among them their springs; the break log stays whole. Throws
-    /// `floe::invalid_argument` for indices that do not increase or are out of range. Not with
-    /// the energy ledger (a part's ledger would not balance).
-    void keep_particles(std::span<const std::uint32_t> keep)
-        requires(!tracks_energy)
-    {
+    /// `floe::invalid_argument` for indices that do not increase or are out of range. With the
+    /// energy ledger, the pairs keep its memory and every row is counted again
+    /// (`set_counted_rows`).
+    void keep_particles(std::span<const std::uint32_t> keep) {
         const std::size_t n = store_.size();
         for (std::size_t m = 0; m < keep.size(); ++m)
             if (keep[m] >= n || (m > 0 && keep[m] <= keep[m - 1]))
                 throw invalid_argument("the particles to keep must be increasing indices below " + std::to_string(n));
-        sim::spring_carry<scalar, history_size> springs;
-        if constexpr (has_contacts) springs.take(store_.ids(), contacts_.list, contacts_.history, n);
+        const contact_carry springs = contact_springs();
         std::vector<std::uint32_t> new_index(n, bond_store_type::npos);
         for (std::size_t m = 0; m < keep.size(); ++m) new_index[keep[m]] = static_cast<std::uint32_t>(m);
         store_.select(keep);
@@ -222,11 +227,14 @@ public:
         relist(springs);
     }
 
-    /// The contacts' springs now, keyed by the stable ids of each pair (empty without a contact
-    /// history): what `replace_part` takes back.
-    [[nodiscard]] sim::spring_carry<scalar, history_size> contact_springs() const {
-        sim::spring_carry<scalar, history_size> springs;
-        if constexpr (has_contacts) springs.take(store_.ids(), contacts_.list, contacts_.history, store_.size());
+    /// The contacts' springs now, keyed by the stable ids of each pair (`contact_carry`; empty
+    /// without a contact history or ledger): what `replace_part` takes back.
+    [[nodiscard]] contact_carry contact_springs() const {
+        contact_carry springs;
+        if constexpr (has_contacts) {
+            std::vector<scalar> zeros; // the ledger's memory before its first evaluation
+            springs.take(store_.ids(), contacts_.list, carried_columns(*this, zeros), store_.size());
+        }
         return springs;
     }
     /// Replaces the particles by `particles` (in increasing stable id, as the whole scene holds
@@ -235,18 +243,18 @@ public:
     /// `breaks`; the time, the laws and the settings stay. How a rank takes its new part of a
     /// scene when particles move between ranks (mpi/decomposition.hpp). Throws
     /// `floe::invalid_argument` for a bond whose particles are out of range or not increasing.
-    /// Not with the energy ledger (a part's ledger would not balance).
-    void replace_part(store_type particles, bond_store_type bonds, const sim::spring_carry<scalar, history_size>& springs,
+    /// With the energy ledger, every row is counted again (`set_counted_rows`).
+    void replace_part(store_type particles, bond_store_type bonds, const contact_carry& springs,
                       std::vector<bond::break_record> breaks)
-        requires(!tracks_energy && !has_fields)
+        requires(!has_fields)
     {
         replace_rows(std::move(particles), std::move(bonds), springs, std::move(breaks));
     }
     /// The same for a model with fields: `fields` holds the fields' per-particle state of
     /// `particles`, row for row (sim/fields.hpp, `append`); the fields' own settings stay.
-    void replace_part(store_type particles, bond_store_type bonds, const sim::spring_carry<scalar, history_size>& springs,
+    void replace_part(store_type particles, bond_store_type bonds, const contact_carry& springs,
                       std::vector<bond::break_record> breaks, const field_set& fields)
-        requires(!tracks_energy && has_fields)
+        requires(has_fields)
     {
         replace_rows(std::move(particles), std::move(bonds), springs, std::move(breaks));
         const std::size_t n = store_.size();
@@ -260,10 +268,8 @@ public:
     [[nodiscard]] const field_set& fields() const noexcept { return fields_; }
 
 private:
-    void replace_rows(store_type particles, bond_store_type bonds, const sim::spring_carry<scalar, history_size>& springs,
-                      std::vector<bond::break_record> breaks)
-        requires(!tracks_energy)
-    {
+    void replace_rows(store_type particles, bond_store_type bonds, const contact_carry& springs,
+                      std::vector<bond::break_record> breaks) {
         for (std::size_t b = 0; b < bonds.size(); ++b)
             if (!(bonds.first()[b] < bonds.second()[b] && bonds.second()[b] < particles.size()))
                 throw invalid_argument("replace_part: bond " + std::to_string(b) +
@@ -308,6 +314,33 @@ public:
         requires(tracks_energy)
     {
         return ledger_.now([&](energy_balance& e) { stored_energy(e); });
+    }
+    /// For a part of a distributed scene (mpi/decomposition.hpp): the ledger counts only the
+    /// terms of the rows where `rows` is nonzero (a particle's where its row is, a pair's and a
+    /// bond's where its lower-id particle's row is), so that the parts' balances add up to the
+    /// whole scene's (sim/energy_ledger.hpp); empty: every row, as a whole scene counts. Cutting
+    /// or replacing the particles counts every row again. Throws `floe::invalid_argument` when
+    /// `rows` is neither empty nor one entry per particle.
+    void set_counted_rows(std::vector<std::uint8_t> rows)
+        requires(tracks_energy)
+    {
+        if (!rows.empty() && rows.size() != store_.size())
+            throw invalid_argument("counted rows: " + std::to_string(rows.size()) + " entries for " +
+                                   std::to_string(store_.size()) + " particles");
+        ledger_.set_counted(std::move(rows));
+    }
+    /// The ledger's running sums (the work and dissipation so far, the start, the driven power
+    /// of the last evaluation), and their replacement: how a distributed scene gives one part
+    /// the whole scene's and takes the sum of the parts' back (mpi/decomposition.hpp).
+    [[nodiscard]] typename sim::energy_ledger<dimension, couple_dim>::totals energy_totals() const
+        requires(tracks_energy)
+    {
+        return ledger_.running();
+    }
+    void set_energy_totals(const typename sim::energy_ledger<dimension, couple_dim>::totals& t)
+        requires(tracks_energy)
+    {
+        ledger_.set_running(t);
     }
     /// Restarts the ledger at the current state: work and dissipation from zero.
     void reset_energy()
@@ -395,15 +428,40 @@ private:
 
     /// After the particles were cut down or replaced: lists the pairs again and gives them the
     /// springs carried by their stable ids.
-    void relist(const sim::spring_carry<scalar, history_size>& springs) {
+    void relist(const contact_carry& springs) {
         scheduler_.forget_orders();
         contacts_.list.invalidate();
+        if constexpr (tracks_energy) ledger_.set_counted({});
         if constexpr (has_contacts) {
             if (!store_.empty()) {
                 prepare_neighbors();
-                springs.give(store_.ids(), contacts_.list, contacts_.history, store_.size());
+                if constexpr (tracks_energy) ledger_.memory().clear(contacts_.list.pair_count());
+                std::vector<scalar> unused;
+                auto columns = carried_columns(*this, unused);
+                springs.give(store_.ids(), contacts_.list, columns, store_.size());
             }
         }
+    }
+    /// The columns `contact_carry` carries, by list slot: the law's history, then the ledger's
+    /// memory (`zeros` stands in for a memory not filled yet; a const `self` reads).
+    template <class Self>
+    [[nodiscard]] static auto carried_columns(Self& self, std::vector<scalar>& zeros) {
+        using S = std::conditional_t<std::is_const_v<Self>, const scalar, scalar>;
+        std::array<std::span<S>, std::size_t(contact_carry::width)> cols{};
+        std::size_t c = 0;
+        for (auto& h : self.contacts_.history) cols[c++] = std::span<S>(h);
+        if constexpr (tracks_energy) {
+            auto& m = self.ledger_.memory();
+            const std::size_t pairs = self.contacts_.list.pair_count();
+            const bool filled = m.fd.size() == pairs;
+            if (!filled) zeros.assign(pairs, scalar(0));
+            const auto col = [&](auto& v) { return filled ? std::span<S>(v) : std::span<S>(zeros); };
+            for (auto& v : m.ft) cols[c++] = col(v);
+            for (auto& v : m.couple) cols[c++] = col(v);
+            cols[c++] = col(m.fd);
+            cols[c++] = col(m.spring);
+        }
+        return cols;
     }
 
     /// Brings the neighbour list up to date (`rebuild`: at once, without the displacement
@@ -437,7 +495,7 @@ private:
         if constexpr (has_contacts) {
             prepare_neighbors();
             detail::scatter_sink<dimension, tracks_energy, couple_dim> sink(store_);
-            if constexpr (tracks_energy) sink.memory = &ledger_.memory();
+            if constexpr (tracks_energy) ledger_.attach(sink, store_.ids());
             touching_ = contacts_.forces(store_, contact_, h, 0, store_.size(), sink);
             if constexpr (tracks_energy) {
                 ledger_.part(0).damping += sink.damping;
@@ -466,15 +524,15 @@ private:
     void finish_forces(std::size_t lo, std::size_t hi, scalar h, typename ledger_type::tally* part) {
         if constexpr (has_fields) {
             typename field_set::context ctx{store_, contact_, lo, hi, h, evaluation_time(h), gravity_.value(),
-                                            part ? &part->field : nullptr};
+                                            part ? &part->field : nullptr, counted_rows()};
             fields_.apply(ctx);
         }
         if (damping_.on()) {
-            const double lost = damping_.apply<tracks_energy>(store_, lo, hi);
+            const double lost = damping_.apply<tracks_energy>(store_, lo, hi, counted_rows());
             if (part) part->local += lost * double(h);
         }
         if constexpr (tracks_energy)
-            if (part) part->power_in += ledger_type::driven_power(store_, lo, hi);
+            if (part) part->power_in += ledger_type::driven_power(store_, lo, hi, ledger_.counted());
     }
 
     /// The step's hook where none is given.
@@ -498,17 +556,42 @@ private:
         }
     }
 
+    /// The rows the ledger counts (empty: all, and always without the ledger).
+    [[nodiscard]] std::span<const std::uint8_t> counted_rows() const noexcept {
+        if constexpr (tracks_energy) return ledger_.counted();
+        else return {};
+    }
     /// Time of the positions a force evaluation ending a step of h sees (h = 0: the first), s.
     [[nodiscard]] double evaluation_time(scalar h) const noexcept {
         return h > scalar(0) ? clock_.at(clock_.steps + 1) : clock_.time;
     }
 
     /// The stored energies of the current state into e.
+    /// The stored energies of the current state into e (of the rows the ledger counts).
     void stored_energy(energy_balance& e) const {
-        ledger_type::template motion_energy<integrator>(store_, gravity_.value(), forces_valid_, scalar(clock_.dt), e);
-        if constexpr (has_bonds) e.bond_strain = bond_energy();
-        if constexpr (has_contacts) e.contact_elastic = contact_energy();
-        if constexpr (has_fields) e.field_stored = fields_.energy(store_, gravity_.value());
+        const auto counted = ledger_.counted();
+        ledger_type::template motion_energy<integrator>(store_, gravity_.value(), forces_valid_, scalar(clock_.dt), e,
+                                                        counted);
+        if constexpr (has_bonds) {
+            if (counted.empty()) e.bond_strain = bond_energy();
+            else {
+                double sum = 0.0;
+                const auto& bs = bonds_.store;
+                for (std::size_t b = 0; b < bs.size(); ++b)
+                    if (bs.alive()[b] && ledger_.counts(store_.ids(), bs.first()[b], bs.second()[b]))
+                        sum += bond_energy(b);
+                e.bond_strain = sum;
+            }
+        }
+        if constexpr (has_contacts) {
+            if (counted.empty()) e.contact_elastic = contact_energy();
+            else
+                e.contact_elastic =
+                    contacts_.energy(store_, contact_, [&](std::size_t i, std::size_t j) {
+                        return ledger_.counts(store_.ids(), i, j);
+                    });
+        }
+        if constexpr (has_fields) e.field_stored = fields_.energy(store_, gravity_.value(), counted);
     }
     /// Starts the ledger at the current state, the forces and the list brought up to date first.
     void start_ledger() {
@@ -516,7 +599,8 @@ private:
         if constexpr (has_contacts) prepare_neighbors();
         energy_balance e;
         stored_energy(e);
-        ledger_.start(e.stored(), forces_valid_ ? ledger_type::driven_power(store_, 0, store_.size()) : 0.0);
+        ledger_.start(e.stored(),
+                      forces_valid_ ? ledger_type::driven_power(store_, 0, store_.size(), ledger_.counted()) : 0.0);
     }
 
     /// The record of bond b breaking in the step in progress (steps + 1, ending at the break).
@@ -532,7 +616,9 @@ private:
     /// Logs the break; the pair feels the contact law from the next step on.
     void commit_break(std::size_t b, const bond::break_record& rec) {
         bonds_.breaks.push_back(rec);
-        if constexpr (tracks_energy) ledger_.add_breakage(bond_energy(b)); // before the store clears it
+        if constexpr (tracks_energy) // before the store clears it; in a part, where its lower-id end is counted
+            if (ledger_.counts(store_.ids(), bonds_.store.first()[b], bonds_.store.second()[b]))
+                ledger_.add_breakage(bond_energy(b));
         if constexpr (has_contacts) contacts_.bond_broke(bonds_.store.slot()[b], bond_store_type::npos);
     }
 

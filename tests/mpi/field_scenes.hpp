@@ -54,12 +54,15 @@ using box_sim = floe::simulation<box_model>;
 /// steel slope at 45 degrees rising away from the ice, at the height of the sheet's underside
 /// `gap` ahead of its front edge, moving into the ice at `speed`; wall 1: a fixed vertical wall
 /// against the sheet's far end. At 0.4 of the critical time step.
-inline ice_sim ice_sheet(double speed = 2.0, double gap = 0.0) {
+/// `Sim`: a simulation of ice_model, or of a model with the same laws and fields and more (the
+/// energy ledger).
+template <class Sim = ice_sim>
+Sim ice_sheet(double speed = 2.0, double gap = 0.0) {
     const double h_ice = 0.1, d = 0.025, angle = std::numbers::pi / 4;
     const std::size_t rows = floe::scene::rows_for_height(h_ice, d);
     const auto bond = floe::scene::calibrated_bond(2, 2e9, 0.6e6, floe::scene::hex_height(rows, d) / d);
-    ice_sim sim{floe::disk2d<double>{1.0}, floe::contact::hertz{{.restitution = 0.3, .friction = 0.1}},
-                floe::bond::parallel_bond{bond}};
+    Sim sim{floe::disk2d<double>{1.0}, floe::contact::hertz{{.restitution = 0.3, .friction = 0.1}},
+            floe::bond::parallel_bond{bond}};
     floe::scene::level_ice_spec spec;
     spec.thickness = h_ice;
     spec.length = 1.5;
@@ -68,8 +71,8 @@ inline ice_sim ice_sheet(double speed = 2.0, double gap = 0.0) {
     spec.hold_far_end = false; // the back wall holds it
     const auto sheet = floe::scene::build_level_ice(sim, spec);
     sim.set_gravity({0.0, -9.81});
-    sim.field<floe::field::water>() = floe::field::water(floe::field::water::parameters{});
-    auto& w = sim.field<walls>();
+    sim.template field<floe::field::water>() = floe::field::water(floe::field::water::parameters{});
+    auto& w = sim.template field<walls>();
     w.set_law(floe::contact::hertz{{.restitution = 0.3, .friction = 0.1}});
     floe::field::rigid_wall face;
     face.point = {sheet.front + gap - sheet.bottom / std::tan(angle), 0.0, 0.0}; // the face at y = 0
@@ -141,11 +144,13 @@ inline ice3_sim ice_cone(double speed = 2.0, double gap = -0.012) {
 /// A compression block of the paper's lattice and bonds, squat: 200 mm wide, 120 mm high and
 /// 100 mm thick at d = 10 mm, E = 1 GPa, sigma_b = 1 MPa, bonded, between two steel platens of
 /// `field::walls` (scene::plate_kind::platens) with friction 0.1: wall 0 the bottom one, fixed;
-/// wall 1 the top one, moving down at `speed`. At half the critical time step.
-inline press_sim press(double speed = 2.0) {
-    press_sim sim{floe::disk2d<double>{0.1}, floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
-                  floe::bond::parallel_bond{{.youngs_modulus = 1e9, .tensile_strength = 1e6}}};
-    sim.field<walls>().set_law(floe::contact::hertz{{.restitution = 0.3, .friction = 0.1}});
+/// wall 1 the top one, moving down at `speed`. At half the critical time step. `Sim`: as for
+/// `ice_sheet`.
+template <class Sim = press_sim>
+Sim press(double speed = 2.0) {
+    Sim sim{floe::disk2d<double>{0.1}, floe::contact::hertz{{.restitution = 0.3, .friction = 0.015}},
+            floe::bond::parallel_bond{{.youngs_modulus = 1e9, .tensile_strength = 1e6}}};
+    sim.template field<walls>().set_law(floe::contact::hertz{{.restitution = 0.3, .friction = 0.1}});
     auto spec = floe::scene::paper_specimen(floe::scene::test_kind::compression, 0.01);
     spec.width = 0.2; // wider than high: the parts are cut across the platens
     spec.height = 0.12;

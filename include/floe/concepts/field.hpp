@@ -87,6 +87,11 @@ struct field_context {
     double time;                     ///< time of the positions, s
     const typename Dim::vector& gravity; ///< the simulation's g, m/s^2 (buoyancy acts against it)
     field_tally* tally;              ///< with the energy ledger: this thread's tally; else nullptr
+    /// With the ledger, the rows whose terms this part of a distributed scene counts (empty: all;
+    /// sim/energy_ledger.hpp). A field adds to `tally` only what `counts(i)` rows give, and keeps
+    /// its per-particle state up to date on every row.
+    std::span<const std::uint8_t> counted = {};
+    [[nodiscard]] bool counts(std::size_t i) const noexcept { return counted.empty() || counted[i] != 0; }
 };
 
 template <class F, class Dim, class Contact>
@@ -105,7 +110,8 @@ concept Field =
         //   f.permute(order)     nothing (a field without per-particle state); order[new] = old
         //   f.select<Dim>(keep), f.append<Dim>(from, rows): with permute (see the file comment)
         //   cf.energy(p, g)      0: the energy the field stores under gravity g, J (buoyancy
-        //                        potential, wall springs)
+        //                        potential, wall springs); cf.energy(p, g, counted) the
+        //                        same over the rows `counted` (a part of a distributed scene)
         //   f.serialize(ar)      the bytes of a trivially copyable field
     };
 

@@ -239,7 +239,11 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
                 // step, less what the law's springs store more. Friction where the law says the
                 // pair slides, damping where it sticks.
                 auto& mem = *sink.memory;
-                const P valid = P::generate([count](int l) { return l < count ? S(1) : S(0); });
+                // the lanes of this group's pairs that this part counts (all of them in one process)
+                const P valid = P::generate([&](int l) {
+                    return l < count && sink.counts(sc.first[e + std::size_t(l)], sc.second[e + std::size_t(l)]) ? S(1)
+                                                                                                               : S(0);
+                });
                 // the memory of lane l is mem[kk[l]]; a short group writes its own lanes only
                 const auto keep = [&](S* mem_of, const P& now) {
                     alignas(64) S nl[N];
@@ -339,7 +343,7 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
             const S rsum = ri + rad[j];
             if (!(dist2 < rsum * rsum) || dist2 <= S(0) || (skp && skp[k])) {
                 for (int c = 0; c < H; ++c) hist[c][k] = S(0);
-                sink.no_contact(k);
+                sink.no_contact(k, i, j);
                 continue;
             }
             sc.slot[m] = k;

@@ -74,10 +74,14 @@ private:
 /// which is how velocity Verlet moves the particles under it, so the tally is second order in
 /// dt (a contact's dashpot alone, taken as gamma v^2 dt, is first order and off by ~0.5 % in a
 /// collision at a fiftieth of the critical step).
+///
+/// A part of a distributed scene counts a pair where it counts the row of the pair's lower-id
+/// particle (`counted`, by row, with the rows' stable ids `ids`; null: every pair), so that the
+/// parts' tallies add up to the whole scene's.
 template <bool On, class S = double, int D = 2, int C = 0>
 struct dissipation_tally {
     static constexpr bool tracks_energy = false;
-    void release(std::size_t) noexcept {}
+    void release(std::size_t, std::size_t, std::size_t) noexcept {}
 };
 template <class S, int D, int C>
 struct dissipation_tally<true, S, D, C> {
@@ -85,11 +89,17 @@ struct dissipation_tally<true, S, D, C> {
     double damping = 0.0;  ///< dashpots, J
     double friction = 0.0; ///< Coulomb slip, and tangential springs dropped when their contact opens, J
     contact_memory<S, D, C>* memory = nullptr;
-    /// Pair k does not touch (any more): the energy its tangential spring held is lost.
-    void release(std::size_t k) noexcept {
+    const std::uint8_t* counted = nullptr; ///< by row: whether this part counts it (null: all)
+    const particle_id* ids = nullptr;      ///< the rows' stable ids, with `counted`
+    /// Whether the pair of rows (i, j) is counted here.
+    [[nodiscard]] bool counts(std::size_t i, std::size_t j) const noexcept {
+        return counted == nullptr || counted[ids[i] < ids[j] ? i : j] != 0;
+    }
+    /// Pair k of rows (i, j) does not touch (any more): the energy its tangential spring held is lost.
+    void release(std::size_t k, std::size_t i, std::size_t j) noexcept {
         auto& m = *memory;
         if (m.fd[k] == S(0) && m.spring[k] == S(0)) return; // most listed pairs (a touching one sets fd)
-        friction += double(m.spring[k]);
+        if (counts(i, j)) friction += double(m.spring[k]);
         for (auto& v : m.ft) v[k] = S(0);
         for (auto& v : m.couple) v[k] = S(0);
         m.fd[k] = m.spring[k] = S(0);
@@ -119,8 +129,8 @@ struct scatter_sink : dissipation_tally<Energy, typename Dim::scalar, Dim::dim, 
             t[c][j] -= tj[c];
         }
     }
-    void no_contact(std::size_t k) noexcept {
-        if constexpr (Energy) this->release(k);
+    void no_contact(std::size_t k, std::size_t i, std::size_t j) noexcept {
+        if constexpr (Energy) this->release(k, i, j);
     }
     /// A bond: force `fj` on j (its opposite on i), torques tj on j and ti on i.
     void bond(std::size_t, std::size_t i, std::size_t j, const S* fj, const S* tj, const S* ti) noexcept {
@@ -189,8 +199,8 @@ struct slot_sink : dissipation_tally<Energy, typename Dim::scalar, Dim::dim, C> 
     }
     /// A listed pair that does not touch adds zeros (cheaper in the gather than a test whose
     /// outcome changes from pair to pair; x + 0 = x).
-    void no_contact(std::size_t k) noexcept {
-        if constexpr (Energy) this->release(k);
+    void no_contact(std::size_t k, std::size_t i, std::size_t j) noexcept {
+        if constexpr (Energy) this->release(k, i, j);
         S* r = contacts + k * width;
         for (std::size_t c = 0; c < width; ++c) r[c] = S(0);
     }

@@ -245,7 +245,7 @@ public:
                 const double delta = r - dist;
                 if (!(delta > 0.0) || !(dist > -r)) {
                     if (*touching != 0.0) {
-                        if (ctx.tally) ctx.tally->dissipated += *u_last; // a parting contact's springs: lost
+                        if (ctx.tally && ctx.counts(i)) ctx.tally->dissipated += *u_last; // a parting contact's springs: lost
                         for (std::size_t k = 0; k < stride_; ++k) st[k] = 0.0;
                     }
                     continue;
@@ -313,7 +313,7 @@ public:
                 }
                 const double u_now = double(law_.normal_energy(kin.delta, kin.props)) +
                                      double(contact::spring_energy_of(law_, kin, static_cast<const S*>(h)));
-                if (ctx.tally) {
+                if (ctx.tally && ctx.counts(i)) {
                     double work = 0.0, in = 0.0;
                     for (int k = 0; k < D; ++k) {
                         work += 0.5 * (f_last[k] + double(fw[k])) * double(vrel[k]);
@@ -397,13 +397,16 @@ public:
         commit(p, sum);
     }
 
-    /// The energy stored in the wall contacts at the last evaluation, J.
+    /// The energy stored in the wall contacts at the last evaluation, J (of the rows `counted`
+    /// where it is not empty).
     template <class Dim>
-    [[nodiscard]] double energy(const particle_store<Dim>&, const typename Dim::vector&) const noexcept {
+    [[nodiscard]] double energy(const particle_store<Dim>&, const typename Dim::vector&,
+                                std::span<const std::uint8_t> counted = {}) const noexcept {
         constexpr int D = Dim::dim, R = Dim::rot_dim;
         constexpr int H = contact::history_size_of<Law, D, R>;
         double e = 0.0;
-        for (std::size_t b = 0; b + stride_ <= state_.size(); b += stride_) e += state_[b + std::size_t(H + D + R)];
+        for (std::size_t b = 0, row = 0; b + stride_ <= state_.size(); b += stride_, ++row)
+            if (counted.empty() || n_ == 0 || counted[row % n_] != 0) e += state_[b + std::size_t(H + D + R)];
         return e;
     }
 

@@ -148,7 +148,7 @@ public:
                     power += 0.5 * (last[D + k] + double(f[D + k])) * double(p.omega(k)[i]);
                     last[D + k] = double(f[D + k]);
                 }
-                ctx.tally->dissipated -= power * double(ctx.dt);
+                if (ctx.counts(i)) ctx.tally->dissipated -= power * double(ctx.dt);
             }
         }
     }
@@ -169,14 +169,16 @@ public:
         }
     }
 
-    /// The buoyancy potential of the free particles under gravity g, J.
+    /// The buoyancy potential of the free particles under gravity g, J (of the rows `counted`
+    /// where it is not empty).
     template <class Dim>
-    [[nodiscard]] double energy(const particle_store<Dim>& p, const typename Dim::vector& g) const noexcept {
+    [[nodiscard]] double energy(const particle_store<Dim>& p, const typename Dim::vector& g,
+                                std::span<const std::uint8_t> counted = {}) const noexcept {
         const double g_up = -double(g[Dim::dim - 1]);
         const auto im = p.inv_mass();
         double e = 0.0;
         for (std::size_t i = 0; i < p.size(); ++i)
-            if (im[i] > 0) e += double(part_of(p, i, typename Dim::scalar(p_.level)).potential);
+            if (im[i] > 0 && (counted.empty() || counted[i] != 0)) e += double(part_of(p, i, typename Dim::scalar(p_.level)).potential);
         return p_.density * g_up * e;
     }
 

@@ -35,9 +35,9 @@ struct symplectic_euler {
     /// m v_{n-1/2} . v_{n+1/2} / 2 - m v^2 / 2 = dt F_n . v / 2 over the free particles, J
     /// (see velocity_verlet::kinetic_energy_correction).
     template <class Dim>
-    [[nodiscard]] static double kinetic_energy_correction(const particle_store<Dim>& p,
-                                                          typename Dim::scalar dt) noexcept {
-        return 0.5 * double(dt) * detail::force_dot_velocity(p);
+    [[nodiscard]] static double kinetic_energy_correction(const particle_store<Dim>& p, typename Dim::scalar dt,
+                                                          std::span<const std::uint8_t> counted = {}) noexcept {
+        return 0.5 * double(dt) * detail::force_dot_velocity(p, counted);
     }
 };
 

@@ -17,6 +17,8 @@
 #include <floe/store/particle_store.hpp>
 
 #include <cstddef>
+#include <cstdint>
+#include <span>
 
 namespace floe::integrate {
 
@@ -54,13 +56,15 @@ void drift(particle_store<Dim>& p, typename Dim::scalar dt, std::size_t lo, std:
     for (int k = 0; k < Dim::rot_dim; ++k) w[k] = p.omega(k).data();
     for (std::size_t i = lo; i < n; ++i) Dim::rotate(q, i, w, dt);
 }
-/// sum over free particles of |F|^2 / m + |T|^2 / I.
+/// sum over free particles of |F|^2 / m + |T|^2 / I (over the rows where `counted` is nonzero;
+/// empty: all).
 template <class Dim>
-[[nodiscard]] double force_norm_over_mass(const particle_store<Dim>& p) noexcept {
+[[nodiscard]] double force_norm_over_mass(const particle_store<Dim>& p, std::span<const std::uint8_t> counted = {}) noexcept {
     const auto im = p.inv_mass();
     const auto ii = p.inv_inertia();
     double sum = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i) {
+        if (!counted.empty() && counted[i] == 0) continue;
         double f2 = 0.0, t2 = 0.0;
         for (int k = 0; k < Dim::dim; ++k) f2 += double(p.f(k)[i]) * double(p.f(k)[i]);
         for (int k = 0; k < Dim::rot_dim; ++k) t2 += double(p.torque(k)[i]) * double(p.torque(k)[i]);
@@ -69,13 +73,14 @@ template <class Dim>
     return sum;
 }
 
-/// sum over free particles of F . v + T . w.
+/// sum over free particles of F . v + T . w (over the rows where `counted` is nonzero; empty: all).
 template <class Dim>
-[[nodiscard]] double force_dot_velocity(const particle_store<Dim>& p) noexcept {
+[[nodiscard]] double force_dot_velocity(const particle_store<Dim>& p, std::span<const std::uint8_t> counted = {}) noexcept {
     const auto im = p.inv_mass();
     const auto ii = p.inv_inertia();
     double sum = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i) {
+        if (!counted.empty() && counted[i] == 0) continue;
         double fv = 0.0, tw = 0.0;
         for (int k = 0; k < Dim::dim; ++k) fv += double(p.f(k)[i]) * double(p.v(k)[i]);
         for (int k = 0; k < Dim::rot_dim; ++k) tw += double(p.torque(k)[i]) * double(p.omega(k)[i]);
@@ -111,10 +116,11 @@ struct velocity_verlet {
     /// particles with their torques, J. The kinetic energy in that form plus the potential is
     /// what the scheme conserves exactly for linear forces (the leapfrog invariant), while
     /// m v_n^2 / 2 swings by up to (omega dt)^2 / 8 of a mode's energy; the energy ledger uses it.
+    /// `counted`: the rows summed (empty: all; a part of a distributed scene counts its own).
     template <class Dim>
-    [[nodiscard]] static double kinetic_energy_correction(const particle_store<Dim>& p,
-                                                          typename Dim::scalar dt) noexcept {
-        return -0.125 * double(dt) * double(dt) * detail::force_norm_over_mass(p);
+    [[nodiscard]] static double kinetic_energy_correction(const particle_store<Dim>& p, typename Dim::scalar dt,
+                                                          std::span<const std::uint8_t> counted = {}) noexcept {
+        return -0.125 * double(dt) * double(dt) * detail::force_norm_over_mass(p, counted);
     }
 };
 

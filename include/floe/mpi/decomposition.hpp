@@ -42,6 +42,13 @@
 /// summed over the owned particles of all ranks in stable-id order (mpi/id_order_sum.hpp), so
 /// every rank holds the whole scene's load, bit for bit.
 ///
+/// Energy ledger (a model with `floe::track_energy`): each rank's ledger counts the terms its
+/// owned particles answer for (`simulation::set_counted_rows`: a particle's where it owns it, a
+/// pair's and a bond's where it owns the lower-id particle), each pair's memory of its last
+/// forces moves with its spring at a cut, and `energy` sums the ranks' balances in rank order:
+/// the terms of one process, summed in another order. The running sums (work, dissipation, the
+/// start) stay with rank 0 when a scene is cut, and come back summed when it is gathered.
+///
 /// Checkpoints (`save_checkpoint`, `load_distributed`): the whole scene gathered to rank 0 and
 /// written as one process writes it (io/checkpoint.hpp), so a file written on any rank count
 /// resumes on any other, or in one process.
@@ -115,6 +122,13 @@ public:
         local_.set_threads(1);
         guard_every_ = local_.guard(); // run collectively in the step's hook instead
         local_.set_guard(0);
+        if constexpr (sim_type::tracks_energy)
+            if (comm_.rank() != 0) { // the ledger's running sums stay with rank 0 alone
+                auto t = local_.energy_totals();
+                t.balance = {};
+                t.power_prev = 0.0;
+                local_.set_energy_totals(t);
+            }
         restart_plan();
     }
 
@@ -390,6 +404,22 @@ public:
         return out;
     }
 
+    /// The whole scene's energy ledger (core/energy.hpp; a model with `floe::track_energy`),
+    /// collective: each rank's balance of the terms it answers for (sim/energy_ledger.hpp: its
+    /// owned particles, the pairs and bonds whose lower-id particle it owns), summed over the
+    /// ranks in rank order. The same terms as one process, summed in another order.
+    [[nodiscard]] energy_balance energy()
+        requires(sim_type::tracks_energy)
+    {
+        return sum_balances(local_.energy());
+    }
+    /// Restarts the ledger on every rank at the current state (collective).
+    void reset_energy()
+        requires(sim_type::tracks_energy)
+    {
+        local_.reset_energy();
+    }
+
     /// Bonds over all ranks, intact and broken, each counted once (collective).
     [[nodiscard]] std::uint64_t bond_count() const { return comm_.sum(answered_bonds(false)); }
     /// Intact bonds over all ranks (collective).
@@ -431,6 +461,13 @@ private:
             install(whole, std::move(a), std::move(log));
             whole.set_guard(guard_every_);
         });
+        if constexpr (sim_type::tracks_energy) { // the ledger's running sums of all ranks
+            auto t = local_.energy_totals();
+            t.balance = sum_balances(t.balance);
+            std::vector<double> power{t.power_prev};
+            t.power_prev = sum_in_rank_order(power)[0];
+            whole.set_energy_totals(t);
+        }
         return whole;
     }
 
@@ -554,6 +591,7 @@ private:
         }
         halo_.reset(std::move(send), std::move(recv));
         plan_.local.clear();
+        if constexpr (sim_type::tracks_energy) local_.set_counted_rows(plan_.is_owned); // each term on one rank
     }
 
     [[nodiscard]] static std::array<double, std::size_t(D)> position(const store_type& p, std::size_t i) {
@@ -624,6 +662,31 @@ private:
                                                        "moved a quarter of it): give a larger margin")
                                          : std::string(": the parts are not cut again (set_migration(false)); give a "
                                                        "larger margin or let them be cut")));
+    }
+
+    /// `mine` summed over the ranks from zero in rank order, element by element (collective).
+    [[nodiscard]] std::vector<double> sum_in_rank_order(const std::vector<double>& mine) const {
+        const std::vector<double> all = all_gather(mine);
+        std::vector<double> sum(mine.size(), 0.0);
+        for (std::size_t r = 0; r + mine.size() <= all.size() && !mine.empty(); r += mine.size())
+            for (std::size_t k = 0; k < mine.size(); ++k) sum[k] += all[r + k];
+        return sum;
+    }
+    /// Every rank's energy balance summed in rank order (collective).
+    [[nodiscard]] energy_balance sum_balances(const energy_balance& e) const {
+        static_assert(sizeof(energy_balance) == 12 * sizeof(double), "a term of energy_balance is not summed here");
+        const auto terms = [](auto& b) {
+            return std::array{&b.kinetic,  &b.bond_strain,   &b.contact_elastic, &b.gravity_potential,
+                              &b.work_in,  &b.damping,       &b.friction,        &b.breakage,
+                              &b.local_damping, &b.field_stored, &b.field_dissipated, &b.start};
+        };
+        energy_balance in = e, out;
+        std::vector<double> mine;
+        for (const double* v : terms(in)) mine.push_back(*v);
+        const std::vector<double> sum = sum_in_rank_order(mine);
+        std::size_t k = 0;
+        for (double* v : terms(out)) *v = sum[k++];
+        return out;
     }
 
     /// Every rank's `mine`, in rank order (collective).

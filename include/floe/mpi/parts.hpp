@@ -74,7 +74,7 @@ struct piece {
     std::vector<std::int32_t> owner;
     bond_records<Sim> bonds;
     std::vector<particle_id> spring_a, spring_b;
-    std::vector<scalar> spring_xi; // history_size a pair
+    std::vector<scalar> spring_xi; // contact_carry::width a pair
     template <class Xi>
     void push_spring(particle_id a, particle_id b, const Xi& xi) {
         spring_a.push_back(a);
@@ -159,7 +159,7 @@ template <class Sim>
         if (r.alive[k] == 0) out.bonds.break_bond(out.bonds.size() - 1);
         out.keys.push_back(key);
     }
-    constexpr int HS = Sim::history_size;
+    constexpr int HS = Sim::contact_carry::width; // the law's history, and the ledger's memory
     for (const piece<Sim>& pc : in)
         for (std::size_t k = 0; k < pc.spring_a.size(); ++k) {
             std::array<scalar, std::size_t(HS)> xi{};

@@ -192,9 +192,15 @@ public:
     /// Elastic energy of the touching pairs under `law`, J: the normal springs plus the law's
     /// history springs.
     [[nodiscard]] double energy(const store_type& p, const Law& law) const {
+        return energy(p, law, [](std::size_t, std::size_t) { return true; });
+    }
+    /// The same over the pairs of rows (i, j) for which `counts(i, j)` is true.
+    template <class Counts>
+    [[nodiscard]] double energy(const store_type& p, const Law& law, Counts&& counts) const {
         double e = 0.0;
         for_each_touching(p, [&](std::size_t i, std::size_t j, std::uint32_t k, scalar delta, const auto& pr,
                                  const vector& n) {
+            if (!counts(i, j)) return;
             const auto h = history_at(k);
             e += double(law.normal_energy(delta, pr)) +
                  double(contact::spring_energy_of(law, resting_kinematics(p, i, j, delta, pr, n), h.data()));

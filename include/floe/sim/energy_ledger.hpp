@@ -15,6 +15,13 @@
 /// which is second order in h, as velocity Verlet is. The per-pair state the dissipation tally
 /// needs from one evaluation to the next (dashpot and tangential forces, spring energies) is
 /// the ledger's `memory`, kept by neighbour-list slot.
+///
+/// A part of a distributed scene (mpi/decomposition.hpp) counts only what its owned particles
+/// answer for (`set_counted`): a particle's terms (kinetic and potential energy, local damping,
+/// driven power, what the fields do to it) where its row is counted, a pair's and a bond's
+/// (dashpots, slip, breakage, stored spring and strain energy) where the row of its lower-id
+/// particle is. Every term is then counted by exactly one part, and the parts' balances add up
+/// to the whole scene's (`totals`: what one part carries of the running sums).
 #pragma once
 
 #include <floe/concepts/field.hpp>
@@ -24,6 +31,9 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
+#include <span>
+#include <stdexcept>
 #include <vector>
 
 namespace floe::sim {
@@ -46,6 +56,41 @@ public:
         double damping = 0.0, friction = 0.0, local = 0.0, power_in = 0.0;
         field_tally field; ///< what the model's fields dissipated and put in
     };
+
+    /// The running sums a ledger carries from one evaluation to the next: the tallies and the
+    /// start, the driven power of the last evaluation, whether it has started.
+    struct totals {
+        energy_balance balance;
+        double power_prev = 0.0;
+        bool started = false;
+    };
+    [[nodiscard]] totals running() const noexcept { return {balance_, power_prev_, started_}; }
+    /// Replaces the running sums (the per-pair memory stays): a part's share of a whole
+    /// scene's, or the sum of the parts' when a scene is put back together.
+    void set_running(const totals& t) noexcept {
+        balance_ = t.balance;
+        power_prev_ = t.power_prev;
+        started_ = t.started;
+        for (auto& q : parts_) q = {};
+    }
+
+    /// Counts only the rows where `rows` is nonzero (see the file comment); empty: every row.
+    void set_counted(std::vector<std::uint8_t> rows) noexcept { counted_ = std::move(rows); }
+    /// The rows counted (empty: all).
+    [[nodiscard]] std::span<const std::uint8_t> counted() const noexcept { return counted_; }
+    /// Whether the terms of row i are counted.
+    [[nodiscard]] bool counts(std::size_t i) const noexcept { return counted_.empty() || counted_[i] != 0; }
+    /// Whether the terms of the pair or bond of rows (i, j) are counted: its lower-id particle's row.
+    [[nodiscard]] bool counts(std::span<const particle_id> ids, std::size_t i, std::size_t j) const noexcept {
+        return counted_.empty() || counted_[ids[i] < ids[j] ? i : j] != 0;
+    }
+    /// Gives a force loop's sink the memory and the rows counted (stable ids `ids`).
+    template <class Sink>
+    void attach(Sink& sink, std::span<const particle_id> ids) noexcept {
+        sink.memory = &memory_;
+        sink.counted = counted_.empty() ? nullptr : counted_.data();
+        sink.ids = ids.data();
+    }
 
     /// Whether the tallies run (from the first step, or the first after `restart`).
     [[nodiscard]] bool started() const noexcept { return started_; }
@@ -100,15 +145,17 @@ public:
     /// energy is the integrator's own measure where it has one and the forces of the state are
     /// known (`forces_valid`, time step dt): velocity Verlet's m v_{n-1/2} . v_{n+1/2} / 2,
     /// which its steps keep far better than m v_n^2 / 2.
+    /// `counted`: the rows counted (empty: all); an integrator's correction then takes them too.
     template <class Integrator>
     static void motion_energy(const particle_store<Dim>& p, const vector& gravity, bool forces_valid, scalar dt,
-                              energy_balance& e) noexcept {
+                              energy_balance& e, std::span<const std::uint8_t> counted = {}) {
         const auto im = p.inv_mass();
         const auto ii = p.inv_inertia();
         const auto m = p.mass();
         const auto in = p.inertia();
         double kin = 0.0, pot = 0.0;
         for (std::size_t i = 0; i < p.size(); ++i) {
+            if (!counted.empty() && counted[i] == 0) continue;
             if (im[i] > scalar(0)) {
                 double v2 = 0.0, gx = 0.0;
                 for (int c = 0; c < D; ++c) {
@@ -124,19 +171,26 @@ public:
                 kin += 0.5 * double(in[i]) * w2;
             }
         }
-        if constexpr (requires { Integrator::kinetic_energy_correction(p, scalar(0)); })
+        if constexpr (requires { Integrator::kinetic_energy_correction(p, scalar(0), counted); }) {
+            if (forces_valid) kin += Integrator::kinetic_energy_correction(p, dt, counted);
+        } else if constexpr (requires { Integrator::kinetic_energy_correction(p, scalar(0)); }) {
+            if (!counted.empty())
+                throw std::logic_error("the integrator's kinetic energy correction cannot count part of the rows");
             if (forces_valid) kin += Integrator::kinetic_energy_correction(p, dt);
+        }
         e.kinetic = kin;
         e.gravity_potential = pot;
     }
 
     /// Power the driven particles [lo, hi) of `p` put into the scene, W: minus that of the
     /// forces and torques the scene puts on them.
-    [[nodiscard]] static double driven_power(const particle_store<Dim>& p, std::size_t lo, std::size_t hi) noexcept {
+    /// `counted`: the rows counted (empty: all).
+    [[nodiscard]] static double driven_power(const particle_store<Dim>& p, std::size_t lo, std::size_t hi,
+                                             std::span<const std::uint8_t> counted = {}) noexcept {
         const auto im = p.inv_mass();
         double power = 0.0;
         for (std::size_t i = lo; i < hi; ++i) {
-            if (im[i] > scalar(0)) continue;
+            if (im[i] > scalar(0) || (!counted.empty() && counted[i] == 0)) continue;
             for (int c = 0; c < D; ++c) power -= double(p.f(c)[i]) * double(p.v(c)[i]);
             for (int c = 0; c < R; ++c) power -= double(p.torque(c)[i]) * double(p.omega(c)[i]);
         }
@@ -160,6 +214,7 @@ private:
     std::vector<tally> parts_; // one per thread of the last threaded step
     double power_prev_ = 0.0;  // the driven power at the last force evaluation, W
     bool started_ = false;
+    std::vector<std::uint8_t> counted_; // by row (empty: all); not kept in checkpoints
 };
 
 } // namespace floe::sim

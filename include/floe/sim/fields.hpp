@@ -6,6 +6,7 @@
 #pragma once
 
 #include <floe/concepts/field.hpp>
+#include <floe/core/error.hpp>
 #include <floe/store/particle_store.hpp>
 
 #include <cstddef>
@@ -96,14 +97,22 @@ public:
         return e;
     }
 
-    /// The energy the fields store under gravity g, J.
-    [[nodiscard]] double energy(const particle_store<Dim>& p, const typename Dim::vector& g) const {
+    /// The energy the fields store under gravity g, J; of the rows `counted` where it is not
+    /// empty (a field that stores energy then needs `energy(p, g, counted)`).
+    [[nodiscard]] double energy(const particle_store<Dim>& p, const typename Dim::vector& g,
+                                std::span<const std::uint8_t> counted = {}) const {
         double e = 0.0;
         std::apply(
             [&](const auto&... f) {
                 (
                     [&] {
-                        if constexpr (requires { f.energy(p, g); }) e += double(f.energy(p, g));
+                        if constexpr (requires { f.energy(p, g, counted); }) e += double(f.energy(p, g, counted));
+                        else if constexpr (requires { f.energy(p, g); }) {
+                            if (!counted.empty())
+                                throw invalid_argument("a field's stored energy cannot be counted over part of the "
+                                                       "particles (it has no energy(p, g, counted))");
+                            e += double(f.energy(p, g));
+                        }
                     }(),
                     ...);
             },

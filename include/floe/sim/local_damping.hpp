@@ -18,6 +18,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <span>
 
 namespace floe::sim {
 
@@ -34,31 +36,35 @@ public:
     [[nodiscard]] bool on() const noexcept { return alpha_ > 0.0; }
 
     /// Damps the forces and torques of the free particles [lo, hi) of `p`; returns the power
-    /// it takes out, W (when `Tally`; 0 otherwise).
+    /// it takes out, W (when `Tally`; 0 otherwise), of the rows where `counted` is nonzero
+    /// (empty: all).
     template <bool Tally, class Dim>
-    double apply(particle_store<Dim>& p, std::size_t lo, std::size_t hi) const noexcept {
+    double apply(particle_store<Dim>& p, std::size_t lo, std::size_t hi,
+                 std::span<const std::uint8_t> counted = {}) const noexcept {
         using S = typename Dim::scalar;
         const auto im = p.inv_mass();
         const auto alpha = static_cast<S>(alpha_);
+        const bool all = counted.empty();
         double lost = 0.0;
-        const auto damp = [&](S& f, S v) {
+        const auto damp = [&](S& f, S v, std::size_t i) {
             const S fa = std::abs(f);
             const S sv = v > S(0) ? S(1) : v < S(0) ? S(-1) : S(0);
             f -= alpha * fa * sv;
-            if constexpr (Tally) lost += double(alpha * fa * std::abs(v));
+            if constexpr (Tally)
+                if (all || counted[i] != 0) lost += double(alpha * fa * std::abs(v));
         };
         for (int c = 0; c < Dim::dim; ++c) {
             auto f = p.f(c);
             const auto v = p.v(c);
             for (std::size_t i = lo; i < hi; ++i)
-                if (im[i] > S(0)) damp(f[i], v[i]);
+                if (im[i] > S(0)) damp(f[i], v[i], i);
         }
         const auto ii = p.inv_inertia();
         for (int c = 0; c < Dim::rot_dim; ++c) {
             auto t = p.torque(c);
             const auto w = p.omega(c);
             for (std::size_t i = lo; i < hi; ++i)
-                if (ii[i] > S(0)) damp(t[i], w[i]);
+                if (ii[i] > S(0)) damp(t[i], w[i], i);
         }
         return lost;
     }

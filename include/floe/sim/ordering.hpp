@@ -77,10 +77,15 @@ template <class Dim>
 }
 
 /// The contact histories of a neighbour list, H numbers of scalar S per pair, held by the
-/// pairs' stable ids across a reorder (see the file comment).
-template <class S, int H>
+/// pairs' stable ids across a reorder (see the file comment). Each number changes sign with the
+/// pair's orientation, except the last `Even` (a scalar such as an energy, which does not).
+template <class S, int H, int Even = 0>
 class spring_carry {
+    static_assert(Even >= 0 && Even <= H);
+
 public:
+    /// Numbers a pair.
+    static constexpr int width = H;
     /// Takes the nonzero histories `xi[c][k]` of the half list `list` (CSR `offsets()`,
     /// `partners()`) over the first n particles, whose stable ids are `ids`.
     template <class List, class History>
@@ -94,7 +99,8 @@ public:
                 const S sign = a < b ? S(1) : S(-1);
                 std::array<S, std::size_t(H)> v;
                 bool any = false;
-                for (int c = 0; c < H; ++c) any |= (v[std::size_t(c)] = sign * xi[std::size_t(c)][k]) != S(0);
+                for (int c = 0; c < H; ++c)
+                    any |= (v[std::size_t(c)] = (c < H - Even ? sign : S(1)) * xi[std::size_t(c)][k]) != S(0);
                 if (any) springs_.push_back({std::min(a, b), std::max(a, b), v});
             }
         std::sort(springs_.begin(), springs_.end(), before);
@@ -112,7 +118,8 @@ public:
                 const spring key{std::min(a, b), std::max(a, b), {}};
                 const auto it = std::lower_bound(springs_.begin(), springs_.end(), key, before);
                 const bool found = it != springs_.end() && it->a == key.a && it->b == key.b;
-                for (int c = 0; c < H; ++c) xi[std::size_t(c)][k] = found ? sign * it->xi[std::size_t(c)] : S(0);
+                for (int c = 0; c < H; ++c)
+                    xi[std::size_t(c)][k] = found ? (c < H - Even ? sign : S(1)) * it->xi[std::size_t(c)] : S(0);
             }
     }
     /// Pairs with a history taken.

@@ -435,7 +435,7 @@ void thread_scheduler<Dim>::forces_share(Sim& s, scalar h, int t, int nt, std::u
     const std::size_t np = s.store_.size();
     auto& mine = parts_[std::size_t(t)];
     detail::slot_sink<Dim, Sim::tracks_energy, Sim::couple_dim> sink(forces_.record(0), forces_.record(bond_base_));
-    if constexpr (Sim::tracks_energy) sink.memory = &s.ledger_.memory();
+    if constexpr (Sim::tracks_energy) s.ledger_.attach(sink, s.store_.ids());
     double pairs = 0.0;
     const double t0 = omp_get_wtime();
     if constexpr (Sim::has_contacts) {
