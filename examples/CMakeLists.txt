@@ -12,11 +12,16 @@ foreach(source IN LISTS floe_example_sources)
     RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/examples")
 endforeach()
 
-# ice_structure runs over MPI ranks where floe::mpi is built (`mpirun -np N ice_structure ...`,
-# docs/parallel.md); without mpirun it is a one-rank run, as without MPI.
-if(FLOE_MPI AND TARGET floe_example_ice_structure)
-  target_link_libraries(floe_example_ice_structure PRIVATE floe::mpi)
-  target_compile_definitions(floe_example_ice_structure PRIVATE FLOE_EXAMPLE_MPI=1)
+# The lab tests and ice_structure run over MPI ranks where floe::mpi is built
+# (`mpirun -np N three_point_bending ...`, docs/parallel.md); without mpirun each is a one-rank
+# run, as without MPI.
+if(FLOE_MPI)
+  foreach(name three_point_bending uniaxial_compression ice_structure granular_box)
+    if(TARGET floe_example_${name})
+      target_link_libraries(floe_example_${name} PRIVATE floe::mpi)
+      target_compile_definitions(floe_example_${name} PRIVATE FLOE_EXAMPLE_MPI=1)
+    endif()
+  endforeach()
 endif()
 
 find_package(Threads REQUIRED)
@@ -64,13 +69,16 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
                 -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
       set_tests_properties(example.${example}.${what} PROPERTIES LABELS examples)
     endforeach()
-    # started as one of several MPI ranks (the launcher's environment): one error line, exit 2
-    add_test(NAME example.${example}.under_mpirun
-      COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_${example}>" "-DARGS=--d,0.02" -DEXPECT=2
-              "-DMATCH=runs in one process: its energy ledger is not spread over MPI ranks"
-              -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
-    set_tests_properties(example.${example}.under_mpirun PROPERTIES LABELS examples
-      ENVIRONMENT "OMPI_COMM_WORLD_SIZE=2;OMPI_COMM_WORLD_RANK=0")
+    # built without floe::mpi but started as one of several MPI ranks (the launcher's
+    # environment): one error line, exit 2 (with floe::mpi: example.*.mpi below)
+    if(NOT FLOE_MPI)
+      add_test(NAME example.${example}.under_mpirun
+        COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_${example}>" "-DARGS=--d,0.02" -DEXPECT=2
+                "-DMATCH=was built without floe::mpi"
+                -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
+      set_tests_properties(example.${example}.under_mpirun PROPERTIES LABELS examples
+        ENVIRONMENT "OMPI_COMM_WORLD_SIZE=2;OMPI_COMM_WORLD_RANK=0")
+    endif()
   endforeach()
   # bad input whose error names its cause: name|examples|args|text the error line must hold
   set(floe_named_refusals
@@ -282,6 +290,29 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
               "$<TARGET_FILE:floe_example_ice_structure>" "${CMAKE_CURRENT_BINARY_DIR}/ice_mpi" ${floe_ice_mpi_flags})
     set_tests_properties(example.ice_structure.mpi PROPERTIES LABELS "examples;mpi" TIMEOUT 300
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_mpi_yield_when_idle=1")
+    # the lab tests over MPI ranks: one process's numbers (the ledger's to 1e-6), load curve and
+    # break log on 2 and 3 ranks, a checkpoint written on 2 ranks resumed on 3 and in one process;
+    # the bending beam at d = 20 mm, the compression block between platens at d = 20 mm, both
+    # loaded at 20 mm/s
+    foreach(case "three_point_bending|--d,0.02,--speed,0.02" "uniaxial_compression|--d,0.02,--plates,platen,--speed,0.02")
+      string(REPLACE "|" ";" parts "${case}")
+      list(GET parts 0 example)
+      list(GET parts 1 args)
+      string(REPLACE "," ";" args "${args}")
+      add_test(NAME example.${example}.mpi
+        COMMAND "${PROJECT_SOURCE_DIR}/tests/examples/specimen_mpi.sh" "${MPIEXEC_EXECUTABLE}"
+                "$<TARGET_FILE:floe_example_${example}>" "${CMAKE_CURRENT_BINARY_DIR}/${example}_mpi"
+                ${floe_ice_mpi_flags} -- ${args})
+      set_tests_properties(example.${example}.mpi PROPERTIES LABELS "examples;mpi" TIMEOUT 300
+        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_mpi_yield_when_idle=1")
+    endforeach()
+    # the granular collapse: one process's JSON on 2 and 3 ranks
+    add_test(NAME example.granular_box.mpi
+      COMMAND "${PROJECT_SOURCE_DIR}/tests/examples/json_mpi.sh" "${MPIEXEC_EXECUTABLE}"
+              "$<TARGET_FILE:floe_example_granular_box>" "${CMAKE_CURRENT_BINARY_DIR}/granular_box_mpi"
+              ${floe_ice_mpi_flags} --)
+    set_tests_properties(example.granular_box.mpi PROPERTIES LABELS "examples;mpi" TIMEOUT 300
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_mpi_yield_when_idle=1")
   endif()
   # --vtk and --png (the pictures where gnuplot is found) write their files; a resumed series
   # goes on with the same last frame
@@ -309,5 +340,27 @@ if(FLOE_BUILD_TESTS AND TARGET floe_example_three_point_bending AND TARGET floe_
               "-DBANDS=peak_over_H_B:0.7:1.5,first_breaking_length:4.5:10"
               -P "${PROJECT_SOURCE_DIR}/tests/examples/json_band.cmake")
     set_tests_properties(example.ice_structure.v3_band_${angle} PROPERTIES LABELS "examples;validation" TIMEOUT 600)
+  endforeach()
+endif()
+
+# The granular collapse (examples/granular_box.cpp, docs/granular.md): the pile at rest carries
+# its weight on the walls (statics, to 1e-3), its run-out lies within 25 % of the scaling of
+# Lube et al. (2005) at a = 3.7 (measured: 4.32 against 4.55), and bad input is refused.
+if(FLOE_BUILD_TESTS AND TARGET floe_example_granular_box)
+  add_test(NAME example.granular_box.band
+    COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_granular_box>" "-DARGS=--json,--quiet"
+            "-DBANDS=walls_load_over_weight:0.999:1.001,kinetic_over_potential_drop:0:1e-6,runout:3.41:5.69"
+            -P "${PROJECT_SOURCE_DIR}/tests/examples/json_band.cmake")
+  set_tests_properties(example.granular_box.band PROPERTIES LABELS "examples;validation")
+  foreach(case "negative_d|--d,-1|2" "bad_dim|--dim,4|2" "no_room|--width,0.1|2" "fractional_count|--across,1.5|2"
+               "too_many_steps|--d,1e-9|2" "unknown_option|--frob,1|2" "not_settled|--max-time,0.01|4")
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 what)
+    list(GET parts 1 args)
+    list(GET parts 2 code)
+    add_test(NAME example.granular_box.${what}
+      COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:floe_example_granular_box>" "-DARGS=${args},--quiet"
+              -DEXPECT=${code} -P "${PROJECT_SOURCE_DIR}/tests/examples/expect_exit.cmake")
+    set_tests_properties(example.granular_box.${what} PROPERTIES LABELS examples)
   endforeach()
 endif()

@@ -66,12 +66,12 @@ run::report bend(const run::params& in, Dim dim, const run::outputs& out, cli::p
     // 4. The run: the pin moves down, the load on it is sampled, until the load has fallen to
     //    half its peak after bonds broke, or at the travel limit (measure/specimen_test.hpp).
     //    The recorder resumes a --restart checkpoint and writes checkpoints, ParaView frames
-    //    and crack snapshots as the run goes.
+    //    and crack snapshots as the run goes. run::run_test is floe::measure::run_specimen_test
+    //    in one process; under `mpirun -np N` it runs the test over the ranks
+    //    (floe::mpi::distributed_specimen) with the numbers of one process.
     run::recorder recorder(sim, r.specimen, in, out);
     const run::stopwatch clock;
-    r.outcome = floe::measure::run_specimen_test(
-        sim, r.specimen, in.test, recorder.state(),
-        [&](double t, double load) { progress(t, load, sim.breaks().size()); }, recorder);
+    r.outcome = run::run_test(sim, r.specimen, in.test, recorder, progress);
     r.wall = clock.wall();
     r.cpu = clock.cpu();
     recorder.finish(r);

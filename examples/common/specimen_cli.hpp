@@ -427,20 +427,20 @@ private:
     std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now() - std::chrono::seconds(1);
 };
 
-/// Writes what the options ask of a finished or stopped run (the curve, the break log) and
-/// prints its report; returns the exit code.
-inline int write_and_report(const options& o, const run::report& r) {
+/// Writes what the options ask of a finished or stopped run (the curve, the break log; where
+/// `writes`, as rank 0 of several does) and prints its report; returns the exit code.
+inline int write_and_report(const options& o, const run::report& r, bool writes = true) {
     if (r.outcome.interrupted) {
         // the curve so far: to --csv, or beside the checkpoint
         const std::string csv = o.str("csv").empty() ? r.checkpoint_written + ".csv" : o.str("csv");
-        floe::io::write_curve_csv(csv, r.specimen, r.outcome.curve);
-        if (!o.str("break-log").empty()) floe::io::write_break_log_csv(o.str("break-log"), r.breaks);
+        if (writes) floe::io::write_curve_csv(csv, r.specimen, r.outcome.curve);
+        if (writes && !o.str("break-log").empty()) floe::io::write_break_log_csv(o.str("break-log"), r.breaks);
         fmt::print(stderr, "stopped at t = {:.6g} s (step {}): checkpoint {}, curve {}; resume with --restart {}\n",
                    r.simulated, r.steps, r.checkpoint_written, csv, r.checkpoint_written);
         return 130;
     }
-    if (!o.str("csv").empty()) floe::io::write_curve_csv(o.str("csv"), r.specimen, r.outcome.curve);
-    if (!o.str("break-log").empty()) floe::io::write_break_log_csv(o.str("break-log"), r.breaks);
+    if (writes && !o.str("csv").empty()) floe::io::write_curve_csv(o.str("csv"), r.specimen, r.outcome.curve);
+    if (writes && !o.str("break-log").empty()) floe::io::write_break_log_csv(o.str("break-log"), r.breaks);
     return print_report(r, o.flag("json"));
 }
 
@@ -457,19 +457,41 @@ inline long launch_value(const char* openmpi, const char* pmi, long otherwise) {
     return otherwise;
 }
 
+/// The MPI ranks a run is spread over (floe::mpi, FLOE_EXAMPLE_MPI; one without it or without
+/// mpirun): rank 0 prints and writes, the others run silently. Built without floe::mpi, a
+/// process started as one of several ranks (from the launcher's environment) would run the whole
+/// test alone and print it: `refused` says so.
+struct launch {
+#ifdef FLOE_EXAMPLE_MPI
+    launch(int& argc, char**& argv) : env(argc, argv) {}
+    floe::mpi::environment env;
+    [[nodiscard]] static int rank() { return floe::mpi::communicator{}.rank(); }
+    [[nodiscard]] static constexpr bool refused() noexcept { return false; }
+#else
+    launch(int&, char**&) {}
+    [[nodiscard]] static int rank() { return int(launch_value("OMPI_COMM_WORLD_RANK", "PMI_RANK", 0)); }
+    [[nodiscard]] static bool refused() { return launch_value("OMPI_COMM_WORLD_SIZE", "PMI_SIZE", 1) > 1; }
+#endif
+};
+
 /// main() of both examples: parses the command line of the test `kind` (--help prints it),
 /// refuses a scene too big for the machine, runs `test(params, outputs, progress)`, which
 /// returns the run::report, writes the outputs and prints the report. Returns the exit code;
-/// what `test` throws ends as guarded_main says.
+/// what `test` throws ends as guarded_main says. Under `mpirun -np N` (built with floe::mpi) every
+/// rank runs the test over the ranks (run::run_test); rank 0 alone prints and writes.
 template <class Test>
 int specimen_main(int argc, char** argv, floe::scene::test_kind kind, Test&& test) {
-    // launched as several MPI ranks: each would run the whole test alone and print it
-    if (launch_value("OMPI_COMM_WORLD_SIZE", "PMI_SIZE", 1) > 1) {
-        if (launch_value("OMPI_COMM_WORLD_RANK", "PMI_RANK", 0) == 0)
-            fmt::print(stderr, "error: {} runs in one process: its energy ledger is not spread over MPI ranks yet "
-                               "(ice_structure is); run it without mpirun, with --threads for the cores\n",
+    const launch ranks(argc, argv);
+    if (ranks.refused()) {
+        if (ranks.rank() == 0)
+            fmt::print(stderr, "error: {} was built without floe::mpi (CMake FLOE_MPI=ON): run it without mpirun, "
+                               "with --threads for the cores\n",
                        kind == floe::scene::test_kind::bending ? "three_point_bending" : "uniaxial_compression");
         return 2;
+    }
+    const bool writes = ranks.rank() == 0;
+    if (!writes) { // rank 0 prints; the others run silently
+        if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) return 3;
     }
     return guarded_main([&] {
         options o(kind);
@@ -479,7 +501,8 @@ int specimen_main(int argc, char** argv, floe::scene::test_kind kind, Test&& tes
             return 0;
         }
         const run::params p = to_params(o);
-        const run::outputs out = to_outputs(o);
+        run::outputs out = to_outputs(o);
+        out.writes = writes;
         progress_bar bar(!o.flag("quiet") && isatty(fileno(stderr)));
         std::signal(SIGINT, request_stop);
         std::signal(SIGTERM, request_stop);
@@ -488,7 +511,7 @@ int specimen_main(int argc, char** argv, floe::scene::test_kind kind, Test&& tes
         std::signal(SIGINT, SIG_DFL);
         std::signal(SIGTERM, SIG_DFL);
         bar.done();
-        return write_and_report(o, r);
+        return write_and_report(o, r, writes);
     });
 }
 

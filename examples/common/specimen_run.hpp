@@ -18,6 +18,9 @@
 #include <floe/measure/particle_stress.hpp>
 #include <floe/measure/specimen_test.hpp>
 #include <floe/scene/specimen.hpp>
+#ifdef FLOE_EXAMPLE_MPI
+#include <floe/mpi/specimen.hpp>
+#endif
 
 #include <fmt/format.h>
 
@@ -26,7 +29,9 @@
 #include <csignal>
 #include <ctime>
 #include <cstddef>
+#include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -158,6 +163,8 @@ struct outputs {
     /// Set (by a signal handler) to ask the run to stop after its current sample, write a
     /// checkpoint and return with `interrupted`.
     const volatile std::sig_atomic_t* stop = nullptr;
+    /// Whether this process writes the files (over MPI ranks, rank 0 alone does).
+    bool writes = true;
 };
 
 /// What one run measured.
@@ -274,7 +281,7 @@ public:
                              in.dim == 3 ? " (3D)" : "", 1e3 * in.d, 1e3 * in.speed,
                              in.adaptive() ? fmt::format(" (adaptive drive, up to {:g} x)", in.test.drive.max_factor)
                                            : std::string());
-        if (!out.vtk_dir.empty()) {
+        if (!out.vtk_dir.empty() && out.writes) {
             vtk_.emplace(out.vtk_dir, bend ? "bending" : "compression");
             if (resumed_) vtk_->resume(sim.time()); // continues the series the first part wrote
             else vtk_->write(sim);
@@ -287,14 +294,19 @@ public:
     [[nodiscard]] floe::measure::test_state& state() noexcept { return state_; }
 
     /// After each sample: false asks the run to stop (a stop request, the checkpoint written).
-    bool operator()(const Sim&, const floe::measure::test_state&) {
+    bool operator()(const Sim&, const floe::measure::test_state&) { return after_sample(stop_requested()); }
+    /// Whether a stop has been requested of this process.
+    [[nodiscard]] bool stop_requested() const noexcept { return out_.stop != nullptr && *out_.stop != 0; }
+    /// After each sample, `stop` saying whether to stop (over MPI ranks: whether any rank was
+    /// asked to). The same decisions on every rank, whichever writes.
+    bool after_sample(bool stop) {
         ++samples_;
         if (!out_.png_dir.empty()) {
             const auto& c = state_.curve.back();
             for (const auto& tag : moments_.after_sample(c.time, c.load, c.broken)) snapshot(tag);
         }
-        if (vtk_ && samples_ % out_.vtk_every == 0) vtk_->write(sim_);
-        if (out_.stop != nullptr && *out_.stop != 0) {
+        if (!out_.vtk_dir.empty() && samples_ % out_.vtk_every == 0) frame();
+        if (stop) {
             save(out_.checkpoint.empty() ? out_.interrupted_checkpoint : out_.checkpoint);
             return false;
         }
@@ -307,27 +319,58 @@ public:
     /// in `r` whether it was resumed and the last checkpoint written.
     void finish(report& r) {
         if (!r.outcome.interrupted) {
-            if (vtk_ && samples_ % out_.vtk_every != 0) vtk_->write(sim_); // the last state
+            if (!out_.vtk_dir.empty() && samples_ % out_.vtk_every != 0) frame(); // the last state
             if (!out_.png_dir.empty() && !state_.curve.empty()) {
                 if (!r.outcome.failed) snapshot("end"); // stopped at the time limit or by the guard
                 else if (const auto tag = moments_.finished()) snapshot(*tag);
-                snap::write_load_curve(state_.curve, out_.png_dir, moments_.marks(), title_);
+                write_whole([&] { snap::write_load_curve(state_.curve, out_.png_dir, moments_.marks(), title_); });
             }
         }
         r.resumed = resumed_;
         r.checkpoint_written = checkpoint_written_;
     }
 
+    /// Over MPI ranks (collective calls, made on every rank alike): `gather` brings the whole
+    /// scene into `sim` before a frame, snapshot or checkpoint is taken of it, and `any(b)`
+    /// says whether b holds on any rank, so that a file rank 0 cannot write stops every rank.
+    /// Empty functions: one process.
+    void over_ranks(std::function<void()> gather, std::function<bool(bool)> any) {
+        whole_ = std::move(gather);
+        any_ = std::move(any);
+    }
+
 private:
+    /// The whole scene in `sim`, then `write()` where this process writes; a write that throws
+    /// throws on every rank.
+    template <class Write>
+    void write_whole(Write&& write) {
+        if (whole_) whole_();
+        std::string what;
+        try {
+            if (out_.writes) write();
+        } catch (const std::exception& e) {
+            what = e.what();
+            if (!any_) throw;
+        }
+        if (any_ && any_(!what.empty()))
+            throw std::runtime_error(what.empty() ? std::string("rank 0 could not write its output") : what);
+    }
+    void frame() {
+        write_whole([&] {
+            if (vtk_) vtk_->write(sim_);
+        });
+    }
     void snapshot(const std::string& tag) {
-        const auto& c = state_.curve.back();
-        const auto stress = floe::measure::particle_stress(sim_);
-        snap::write_snapshot(sim_, stress, specimen_, out_.png_dir, tag,
-                             fmt::format("{}: {}, t = {:.4f} s, P = {:.0f} N, {} broken bonds", title_, tag,
-                                         c.time - state_.t0, c.load, c.broken));
+        write_whole([&] {
+            const auto& c = state_.curve.back();
+            const auto stress = floe::measure::particle_stress(sim_);
+            snap::write_snapshot(sim_, stress, specimen_, out_.png_dir, tag,
+                                 fmt::format("{}: {}, t = {:.4f} s, P = {:.0f} N, {} broken bonds", title_, tag,
+                                             c.time - state_.t0, c.load, c.broken));
+        });
     }
     void save(const std::string& path) {
-        floe::io::save_checkpoint(path, floe::io::checkpoint_note{out_.note}, sim_, state_);
+        write_whole([&] { floe::io::save_checkpoint(path, floe::io::checkpoint_note{out_.note}, sim_, state_); });
         checkpoint_written_ = path;
     }
 
@@ -341,7 +384,37 @@ private:
     snap::moments moments_;
     std::size_t samples_ = 0;
     std::string checkpoint_written_;
+    std::function<void()> whole_;
+    std::function<bool(bool)> any_;
 };
+
+/// floe::measure::run_specimen_test of `sim` (its scene built, its time step set) from the
+/// recorder's state, with its outputs after each sample; `progress(time, load, broken bonds)`.
+/// Launched as several MPI ranks (built with floe::mpi: FLOE_EXAMPLE_MPI), the test runs over
+/// them (floe::mpi::distributed_specimen, a margin of a particle radius): each rank steps its part
+/// and every rank takes the same decisions from the same numbers, which are one process's bit
+/// for bit but the energy ledger's (summed in another order); the scene is gathered whole for
+/// each frame, snapshot and checkpoint, and into `sim` on every rank at the end.
+template <class Sim, class Progress>
+floe::measure::test_outcome run_test(Sim& sim, const floe::scene::specimen& s, const floe::measure::test_options& opt,
+                                     recorder<Sim>& rec, Progress&& progress) {
+#ifdef FLOE_EXAMPLE_MPI
+    const floe::mpi::communicator world;
+    if (world.size() > 1) {
+        floe::mpi::distributed_specimen<typename Sim::model_type> d(world, sim, s, double(sim.particles().max_radius()));
+        const auto any = [world](bool b) { return world.any(b); };
+        rec.over_ranks([&] { sim = d.distributed().gather_whole_everywhere(); }, any);
+        const auto outcome = floe::measure::run_specimen_test(
+            d, s, opt, rec.state(), [&](double t, double load) { progress(t, load, d.breaks().size()); },
+            [&](const auto&, const floe::measure::test_state&) { return rec.after_sample(world.any(rec.stop_requested())); });
+        sim = d.distributed().gather_whole_everywhere();
+        rec.over_ranks({}, any); // `sim` is whole from here on; the writes stay collective
+        return outcome;
+    }
+#endif
+    return floe::measure::run_specimen_test(
+        sim, s, opt, rec.state(), [&](double t, double load) { progress(t, load, sim.breaks().size()); }, rec);
+}
 
 /// One whole test with the dimension's scalar and the integrator `Integ` chosen at compile time
 /// (the examples use double and velocity Verlet; `trade_study` the others too), the steps of the
@@ -382,9 +455,7 @@ report run_with(params in, Dim dim, Progress&& progress, const outputs& out = {}
 
     recorder rec(sim, r.specimen, in, out);
     const stopwatch clock;
-    r.outcome = floe::measure::run_specimen_test(
-        sim, r.specimen, in.test, rec.state(), [&](double t, double load) { progress(t, load, sim.breaks().size()); },
-        rec);
+    r.outcome = run_test(sim, r.specimen, in.test, rec, progress);
     r.wall = clock.wall();
     r.cpu = clock.cpu();
     rec.finish(r);

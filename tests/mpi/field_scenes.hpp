@@ -173,16 +173,12 @@ Sim press(double speed = 2.0) {
 inline box_sim dam_break(int across = 8, int up = 30) {
     const floe::contact::hertz law{{.restitution = 0.5, .friction = 0.3, .impact_velocity = 2.0}};
     box_sim sim{floe::disk2d<double>{0.01}, law, floe::bond::no_bond{}};
-    const auto m = sim.add_material({920.0, 1e6, 0.3});
-    const double pitch = 0.0102, r_max = 0.005, width = 0.2;
-    floe::scene::splitmix64 rng(7);
-    for (int j = 0; j < up; ++j)
-        for (int i = 0; i < across; ++i) {
-            const double r = r_max * (0.8 + 0.2 * rng.uniform());
-            // every other row shifted by a tenth of the pitch, so the column does not stand as a stack
-            const double x = pitch * (i + 0.5 + (j % 2 ? 0.1 : 0.0)), y = pitch * (j + 0.5);
-            sim.add_particle({.position = {x, y}, .radius = r, .material = m});
-        }
+    floe::scene::granular_column_spec column; // radii 4 to 5 mm on a pitch of 10.2 mm
+    column.across = std::size_t(across);
+    column.up = std::size_t(up);
+    column.material = sim.add_material({920.0, 1e6, 0.3});
+    floe::scene::add_granular_column(sim, column);
+    const double width = 0.2;
     sim.set_gravity({0.0, -9.81});
     auto& w = sim.field<walls>();
     w.set_law(law);

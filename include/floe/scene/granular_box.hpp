@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 /// @file
 /// A dense granular box: particles on a square (2D) or cubic (3D) grid with random radii and
-/// random velocities, optionally closed by walls of fixed particles. Written once and shared by
-/// the tests, the benchmarks and the demo example. The random numbers come from splitmix64, so
+/// random velocities, optionally closed by walls of fixed particles; and a granular column, loose
+/// particles at rest on a grid in a corner, the start of a dam break. Written once and shared by
+/// the tests, the benchmarks and the examples. The random numbers come from splitmix64, so
 /// a seed gives the same scene on every platform.
 #pragma once
 
@@ -110,6 +111,56 @@ std::size_t add_granular_box(Sim& sim, const granular_box_spec& spec) {
                 }
     }
     return total;
+}
+
+/// A column of loose particles at rest in the corner x, y >= 0 (3D: x, y, z >= 0) of a box
+/// whose floor is the plane of the last coordinate = 0: `across` particles along x, `deep` along
+/// y in 3D, `up` along the vertical, on a grid of pitch `pitch`, every other layer shifted by a
+/// tenth of the pitch so that the column does not stand as a stack. Radii from splitmix64.
+struct granular_column_spec {
+    std::size_t across = 8;  ///< particles along x
+    std::size_t up = 30;     ///< layers along the vertical
+    std::size_t deep = 1;    ///< particles along y (3D only)
+    double radius = 0.005;   ///< largest radius, m
+    double size_ratio = 0.8; ///< smallest / largest radius, in (0, 1]
+    double pitch = 0.0102;   ///< grid spacing, m: at least 2 radius, so no two particles overlap
+    std::uint64_t seed = 7;
+    std::uint16_t material = 0;
+};
+
+/// Adds the column to `sim`; returns the number of particles added. Throws
+/// `floe::invalid_argument` for a bad spec.
+template <class Sim>
+std::size_t add_granular_column(Sim& sim, const granular_column_spec& spec) {
+    using dim_t = typename Sim::dimension;
+    using S = typename dim_t::scalar;
+    constexpr int D = dim_t::dim;
+    if (spec.across == 0 || spec.up == 0 || spec.deep == 0)
+        throw invalid_argument("granular column: across, up and deep must be at least 1");
+    detail::require_positive("radius", spec.radius);
+    detail::require_in_range("size_ratio", spec.size_ratio, 1e-6, 1.0);
+    detail::require_finite("pitch", spec.pitch);
+    if (!(spec.pitch >= 2.0 * spec.radius))
+        throw invalid_argument("granular column: the pitch must be at least a diameter (" +
+                               detail::format_value(2.0 * spec.radius) + " m), got " + detail::format_value(spec.pitch));
+    splitmix64 rng(spec.seed);
+    const std::size_t deep = D == 3 ? spec.deep : 1;
+    std::size_t added = 0;
+    for (std::size_t j = 0; j < spec.up; ++j) {
+        const double shift = j % 2 ? 0.1 : 0.0;
+        for (std::size_t k = 0; k < deep; ++k)
+            for (std::size_t i = 0; i < spec.across; ++i) {
+                particle_spec<dim_t> p;
+                p.radius = S(spec.radius * (spec.size_ratio + (1.0 - spec.size_ratio) * rng.uniform()));
+                p.position[0] = S(spec.pitch * (double(i) + 0.5 + shift));
+                if constexpr (D == 3) p.position[1] = S(spec.pitch * (double(k) + 0.5 + shift));
+                p.position[D - 1] = S(spec.pitch * (double(j) + 0.5));
+                p.material = spec.material;
+                sim.add_particle(p);
+                ++added;
+            }
+    }
+    return added;
 }
 
 } // namespace floe::scene
