@@ -218,7 +218,7 @@ result collapse(const cli::options& o, Dim dim, cli::progress_bar& progress, [[m
     const auto per_sample = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(sample / r.dt)));
 #ifdef FLOE_EXAMPLE_MPI
     std::optional<floe::mpi::distributed_simulation<model>> parts;
-    if (floe::mpi::communicator{}.size() > 1) {
+    if (world.size() > 1) {
         parts.emplace(floe::mpi::communicator{}, sim, d);
         parts->set_rebalance(1.05, 200);
     }
@@ -257,18 +257,6 @@ result collapse(const cli::options& o, Dim dim, cli::progress_bar& progress, [[m
 
 int report(const result& r, bool json) {
     if (json) {
-        floe::io::json_object e;
-        e.add("start", r.energy.start)
-            .add("work_in", r.energy.work_in)
-            .add("kinetic", r.energy.kinetic)
-            .add("contact_elastic", r.energy.contact_elastic)
-            .add("gravity_potential", r.energy.gravity_potential)
-            .add("damping", r.energy.damping)
-            .add("friction", r.energy.friction)
-            .add("field_stored", r.energy.field_stored)
-            .add("field_dissipated", r.energy.field_dissipated)
-            .add("residual", r.energy.residual())
-            .add("relative_residual", r.energy.relative_residual());
         floe::io::json_object j;
         j.add("grains", r.grains)
             .add("steps", r.steps)
@@ -288,7 +276,7 @@ int report(const result& r, bool json) {
             .add("kinetic_over_potential_drop", r.kinetic / r.potential_drop)
             .add("walls_load_over_weight", r.wall_load / r.weight)
             .add("floor_load_over_weight", r.floor_load / r.weight)
-            .raw("energy", e.str());
+            .raw("energy", cli::energy_json(r.energy).str());
         fmt::print("{}\n", j.str());
     } else {
         fmt::print("granular collapse: {} grains, a = H_0/L_0 = {:.3g} ({:.3g} m over {:.3g} m), {} steps of {:.3g} s\n",
@@ -322,14 +310,7 @@ int report(const result& r, bool json) {
 
 int main(int argc, char** argv) {
     const cli::launch world(argc, argv);
-    if (world.refused()) {
-        if (world.rank() == 0)
-            fmt::print(stderr, "error: granular_box was built without floe::mpi (CMake FLOE_MPI=ON): run it without mpirun\n");
-        return 2;
-    }
-    if (world.rank() != 0) { // rank 0 prints; the others run silently
-        if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) return 3;
-    }
+    if (const int code = world.start("granular_box")) return code;
     return cli::guarded_main([&] {
         cli::options o("granular_box", option_table());
         o.parse(argc, argv);

@@ -42,21 +42,9 @@
 
 namespace {
 
-/// The MPI ranks the run is spread over: one without floe::mpi, or without mpirun.
-struct ranks {
-#ifdef FLOE_EXAMPLE_MPI
-    floe::mpi::communicator comm;
-    [[nodiscard]] int size() const noexcept { return comm.size(); }
-    [[nodiscard]] int rank() const noexcept { return comm.rank(); }
-#else
-    [[nodiscard]] static constexpr int size() noexcept { return 1; }
-    [[nodiscard]] static constexpr int rank() noexcept { return 0; }
-#endif
-};
-
 template <class Dim>
 ice::report break_ice(const ice::params& in, Dim dim, const ice::outputs& out, cli::progress_bar& progress,
-                      [[maybe_unused]] const ranks& world) {
+                      [[maybe_unused]] const cli::launch& world) {
     using S = typename Dim::scalar;
     constexpr int D = Dim::dim, up = D - 1;
     using structure = floe::field::walls<floe::contact::hertz>;
@@ -206,7 +194,7 @@ ice::report break_ice(const ice::params& in, Dim dim, const ice::outputs& out, c
     r.writes = out.writes;
 #ifdef FLOE_EXAMPLE_MPI
     std::optional<floe::mpi::distributed_simulation<model>> parts;
-    if (world.size() > 1) parts.emplace(world.comm, sim, 0.5 * in.d);
+    if (world.size() > 1) parts.emplace(floe::mpi::communicator{}, sim, 0.5 * in.d);
 #endif
     const auto advance = [&](std::size_t n) {
 #ifdef FLOE_EXAMPLE_MPI
@@ -240,7 +228,8 @@ ice::report break_ice(const ice::params& in, Dim dim, const ice::outputs& out, c
         h.sheet_size = pieces.size[main];
         progress(sim.time(), load.force[0] / width, sim.breaks().size());
 #ifdef FLOE_EXAMPLE_MPI
-        if (parts) cli::stop_requested = world.comm.any(cli::stop_requested != 0) ? 1 : 0; // every rank stops, or none
+        if (parts) // every rank stops, or none
+            cli::stop_requested = floe::mpi::communicator{}.any(cli::stop_requested != 0) ? 1 : 0;
 #endif
         if (!recorder.after_sample()) break; // a stop request: the checkpoint is written
     }
@@ -269,13 +258,8 @@ ice::report break_ice(const ice::params& in, Dim dim, const ice::outputs& out, c
 } // namespace
 
 int main(int argc, char** argv) {
-#ifdef FLOE_EXAMPLE_MPI
-    floe::mpi::environment mpi(argc, argv);
-#endif
-    const ranks world;
-    if (world.rank() != 0) { // rank 0 prints; the others run silently
-        if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) return 3;
-    }
+    const cli::launch world(argc, argv);
+    if (const int code = world.start("ice_structure")) return code;
     return cli::guarded_main([&] {
         cli::options o("ice_structure", ice::option_table());
         o.parse(argc, argv); // after the --restart checkpoint's options and a --config file's

@@ -31,6 +31,7 @@
 #include <cstdlib>
 #include <exception>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -458,20 +459,44 @@ inline long launch_value(const char* openmpi, const char* pmi, long otherwise) {
 }
 
 /// The MPI ranks a run is spread over (floe::mpi, FLOE_EXAMPLE_MPI; one without it or without
-/// mpirun): rank 0 prints and writes, the others run silently. Built without floe::mpi, a
-/// process started as one of several ranks (from the launcher's environment) would run the whole
-/// test alone and print it: `refused` says so.
+/// mpirun): rank 0 prints and writes, the others run silently. MPI is started only in a process
+/// a launcher started (its environment says so), so a run without mpirun starts no MPI at all.
+/// Built without floe::mpi, a process started as one of several ranks would run the whole test
+/// alone and print it: `refused` says so.
 struct launch {
+    /// Whether a launcher (mpirun, mpiexec, srun) started this process.
+    [[nodiscard]] static bool launched() { return launch_value("OMPI_COMM_WORLD_SIZE", "PMI_SIZE", 0) > 0; }
 #ifdef FLOE_EXAMPLE_MPI
-    launch(int& argc, char**& argv) : env(argc, argv) {}
-    floe::mpi::environment env;
-    [[nodiscard]] static int rank() { return floe::mpi::communicator{}.rank(); }
+    launch(int& argc, char**& argv) {
+        if (launched()) env.emplace(argc, argv);
+    }
+    std::optional<floe::mpi::environment> env;
+    /// Whether MPI runs in this process.
+    [[nodiscard]] bool mpi() const noexcept { return env.has_value(); }
+    [[nodiscard]] int size() const { return mpi() ? floe::mpi::communicator{}.size() : 1; }
+    [[nodiscard]] int rank() const { return mpi() ? floe::mpi::communicator{}.rank() : 0; }
     [[nodiscard]] static constexpr bool refused() noexcept { return false; }
 #else
     launch(int&, char**&) {}
+    [[nodiscard]] static constexpr bool mpi() noexcept { return false; }
+    [[nodiscard]] static constexpr int size() noexcept { return 1; }
     [[nodiscard]] static int rank() { return int(launch_value("OMPI_COMM_WORLD_RANK", "PMI_RANK", 0)); }
     [[nodiscard]] static bool refused() { return launch_value("OMPI_COMM_WORLD_SIZE", "PMI_SIZE", 1) > 1; }
 #endif
+    /// Before the example `name` runs: refuses a launch it cannot spread (one error line from
+    /// rank 0) and silences every rank but 0. Returns the exit code to stop with (2, or 3 when
+    /// the output cannot be silenced), or 0 to go on.
+    [[nodiscard]] int start(const char* name) const {
+        if (refused()) {
+            if (rank() == 0)
+                fmt::print(stderr, "error: {} was built without floe::mpi (CMake FLOE_MPI=ON): run it without mpirun, "
+                                   "with --threads for the cores\n",
+                           name);
+            return 2;
+        }
+        if (rank() != 0 && (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr))) return 3;
+        return 0;
+    }
 };
 
 /// main() of both examples: parses the command line of the test `kind` (--help prints it),
@@ -482,17 +507,8 @@ struct launch {
 template <class Test>
 int specimen_main(int argc, char** argv, floe::scene::test_kind kind, Test&& test) {
     const launch ranks(argc, argv);
-    if (ranks.refused()) {
-        if (ranks.rank() == 0)
-            fmt::print(stderr, "error: {} was built without floe::mpi (CMake FLOE_MPI=ON): run it without mpirun, "
-                               "with --threads for the cores\n",
-                       kind == floe::scene::test_kind::bending ? "three_point_bending" : "uniaxial_compression");
-        return 2;
-    }
-    const bool writes = ranks.rank() == 0;
-    if (!writes) { // rank 0 prints; the others run silently
-        if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) return 3;
-    }
+    if (const int code = ranks.start(options::example_name(kind).c_str())) return code;
+    const bool writes = ranks.rank() == 0; // rank 0 prints and writes; the others run silently
     return guarded_main([&] {
         options o(kind);
         o.parse(argc, argv);

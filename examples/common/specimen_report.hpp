@@ -26,7 +26,8 @@ inline constexpr int exit_no_failure = 4;
 
 [[nodiscard]] inline bool is_bending(const run::report& r) { return r.in.kind == floe::scene::test_kind::bending; }
 
-/// The energy ledger at the end of a run, J (floe/core/energy.hpp).
+/// The energy ledger at the end of a run, J (floe/core/energy.hpp; the fields' terms: the
+/// platens', zero with particle plates).
 inline floe::io::json_object energy_json(const floe::energy_balance& e) {
     floe::io::json_object j;
     j.add("start", e.start)
@@ -39,6 +40,8 @@ inline floe::io::json_object energy_json(const floe::energy_balance& e) {
         .add("friction", e.friction)
         .add("breakage", e.breakage)
         .add("local_damping", e.local_damping)
+        .add("field_stored", e.field_stored)
+        .add("field_dissipated", e.field_dissipated)
         .add("residual", e.residual())
         .add("relative_residual", e.relative_residual());
     return j;

@@ -399,8 +399,9 @@ template <class Sim, class Progress>
 floe::measure::test_outcome run_test(Sim& sim, const floe::scene::specimen& s, const floe::measure::test_options& opt,
                                      recorder<Sim>& rec, Progress&& progress) {
 #ifdef FLOE_EXAMPLE_MPI
-    const floe::mpi::communicator world;
-    if (world.size() > 1) {
+    int started = 0; // MPI runs only where a launcher started the process (cli::launch)
+    if (MPI_Initialized(&started) == MPI_SUCCESS && started != 0 && floe::mpi::communicator{}.size() > 1) {
+        const floe::mpi::communicator world;
         floe::mpi::distributed_specimen<typename Sim::model_type> d(world, sim, s, double(sim.particles().max_radius()));
         const auto any = [world](bool b) { return world.any(b); };
         rec.over_ranks([&] { sim = d.distributed().gather_whole_everywhere(); }, any);

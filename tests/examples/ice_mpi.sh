@@ -11,6 +11,7 @@ work="$3"
 shift 3
 flags=("$@")
 . "$(dirname "${BASH_SOURCE[0]}")/work_dir.sh"
+. "$(dirname "${BASH_SOURCE[0]}")/mpi_numbers.sh"
 enter_work_dir "${work}"
 
 numbers() { sed -E 's/"wall_seconds": [^,]*, //' "$1"; }
@@ -41,9 +42,4 @@ ranks 3 --restart part.ckpt --max-time 0.6 --quiet --json --csv resumed3.csv >re
 cmp one.csv resumed3.csv || fail "written on 2 ranks, resumed on 3: the load record differs"
 echo "a checkpoint written on 2 ranks resumes on 3 ranks and in one process with the numbers of one run"
 
-# bad input under mpirun: one error line (rank 0's), exit code 2
-rc=0
-ranks 2 --d -1 >/dev/null 2>err.txt || rc=$?
-[[ ${rc} == 2 ]] || fail "a bad option on 2 ranks exited with ${rc}, not 2: $(cat err.txt)"
-[[ $(grep -c '^error:' err.txt) == 1 ]] || fail "a bad option on 2 ranks printed not one error line: $(cat err.txt)"
-echo "a bad option on 2 ranks: one error line, exit code 2"
+expect_one_error_on_ranks

@@ -8,20 +8,16 @@ mpiexec="$1"
 example="$2"
 work="$3"
 shift 3
-flags=()
-while (($#)) && [[ "$1" != "--" ]]; do
-    flags+=("$1")
-    shift
-done
-(($#)) && shift
-run=("$@" --quiet --json)
 . "$(dirname "${BASH_SOURCE[0]}")/work_dir.sh"
 . "$(dirname "${BASH_SOURCE[0]}")/mpi_numbers.sh"
+split_flags "$@"
+run+=(--quiet --json)
 enter_work_dir "${work}"
+ranks() { local n="$1"; shift; "${mpiexec}" "${flags[@]}" -n "${n}" "${example}" "$@"; }
 
 "${example}" "${run[@]}" --threads 1 >one.json
 for n in 2 3; do
-    "${mpiexec}" "${flags[@]}" -n "${n}" "${example}" "${run[@]}" >"np${n}.json"
+    ranks "${n}" "${run[@]}" >"np${n}.json"
     [[ $(wc -l <"np${n}.json") == 1 ]] || fail "${n} ranks printed more than one line: $(cat "np${n}.json")"
     [[ "$(numbers "np${n}.json")" == "$(numbers one.json)" ]] ||
         fail "${n} ranks' numbers differ from one process's:"$'\n'"$(cat "np${n}.json")"$'\n'"$(cat one.json)"
@@ -30,8 +26,4 @@ for n in 2 3; do
     echo "${n} ranks: the numbers of one process"
 done
 
-rc=0
-"${mpiexec}" "${flags[@]}" -n 2 "${example}" --d -1 >/dev/null 2>err.txt || rc=$?
-[[ ${rc} == 2 ]] || fail "a bad option on 2 ranks exited with ${rc}, not 2: $(cat err.txt)"
-[[ $(grep -c '^error:' err.txt) == 1 ]] || fail "a bad option on 2 ranks printed not one error line: $(cat err.txt)"
-echo "a bad option on 2 ranks: one error line, exit code 2"
+expect_one_error_on_ranks

@@ -14,3 +14,26 @@ same_ledger() { # file, file
           if (n > m) m = n; if (d > 1e-6 * m) bad = 1 }
         END { exit bad }'
 }
+
+# The scripts' arguments after MPIEXEC, PROGRAM and WORK_DIR: the launcher's flags up to "--"
+# into the array `flags`, the run's options after it into `run`.
+split_flags() {
+    flags=()
+    run=()
+    while (($#)) && [[ "$1" != "--" ]]; do
+        flags+=("$1")
+        shift
+    done
+    (($#)) && shift
+    run=("$@")
+}
+
+# Bad input under mpirun: one error line (rank 0's) and exit code 2. `ranks N ARGS...` must run
+# the example on N ranks.
+expect_one_error_on_ranks() {
+    local rc=0
+    ranks 2 --d -1 >/dev/null 2>err.txt || rc=$?
+    [[ ${rc} == 2 ]] || fail "a bad option on 2 ranks exited with ${rc}, not 2: $(cat err.txt)"
+    [[ $(grep -c '^error:' err.txt) == 1 ]] || fail "a bad option on 2 ranks printed not one error line: $(cat err.txt)"
+    echo "a bad option on 2 ranks: one error line, exit code 2"
+}

@@ -11,15 +11,10 @@ mpiexec="$1"
 example="$2"
 work="$3"
 shift 3
-flags=()
-while (($#)) && [[ "$1" != "--" ]]; do
-    flags+=("$1")
-    shift
-done
-(($#)) && shift
-run=("$@" --quiet --json)
 . "$(dirname "${BASH_SOURCE[0]}")/work_dir.sh"
 . "$(dirname "${BASH_SOURCE[0]}")/mpi_numbers.sh"
+split_flags "$@"
+run+=(--quiet --json)
 enter_work_dir "${work}"
 
 ranks() { local n="$1"; shift; "${mpiexec}" "${flags[@]}" -n "${n}" "${example}" "$@"; }
@@ -50,9 +45,4 @@ compare "written on 2 ranks, resumed on 3" resumed3.json resumed3.csv
 compare "written on 2 ranks, resumed in one process" resumed1.json resumed1.csv
 echo "a checkpoint written on 2 ranks resumes on 3 ranks and in one process with the numbers of one run"
 
-# bad input under mpirun: one error line (rank 0's), exit code 2
-rc=0
-ranks 2 --d -1 >/dev/null 2>err.txt || rc=$?
-[[ ${rc} == 2 ]] || fail "a bad option on 2 ranks exited with ${rc}, not 2: $(cat err.txt)"
-[[ $(grep -c '^error:' err.txt) == 1 ]] || fail "a bad option on 2 ranks printed not one error line: $(cat err.txt)"
-echo "a bad option on 2 ranks: one error line, exit code 2"
+expect_one_error_on_ranks

@@ -240,10 +240,14 @@ std::size_t contact_forces_rows(particle_store<Dim>& p, const Law& law,
                 // pair slides, damping where it sticks.
                 auto& mem = *sink.memory;
                 // the lanes of this group's pairs that this part counts (all of them in one process)
-                const P valid = P::generate([&](int l) {
-                    return l < count && sink.counts(sc.first[e + std::size_t(l)], sc.second[e + std::size_t(l)]) ? S(1)
-                                                                                                               : S(0);
-                });
+                const P valid = sink.counted == nullptr
+                                    ? P::generate([count](int l) { return l < count ? S(1) : S(0); })
+                                    : P::generate([&](int l) {
+                                          return l < count && sink.counts(sc.first[e + std::size_t(l)],
+                                                                          sc.second[e + std::size_t(l)])
+                                                     ? S(1)
+                                                     : S(0);
+                                      });
                 // the memory of lane l is mem[kk[l]]; a short group writes its own lanes only
                 const auto keep = [&](S* mem_of, const P& now) {
                     alignas(64) S nl[N];

@@ -136,6 +136,16 @@ public:
         return all;
     }
 
+    /// `mine` (the same length on every rank) summed over the ranks element by element, from
+    /// zero in rank order: the same bits on every rank, and for any schedule of the messages.
+    [[nodiscard]] std::vector<double> sum_in_rank_order(std::span<const double> mine) const {
+        const std::vector<double> all = all_gather(mine);
+        std::vector<double> sum(mine.size(), 0.0);
+        for (std::size_t r = 0; !mine.empty() && r + mine.size() <= all.size(); r += mine.size())
+            for (std::size_t k = 0; k < mine.size(); ++k) sum[k] += all[r + k];
+        return sum;
+    }
+
 private:
     MPI_Comm comm_;
     int rank_ = 0, size_ = 1;

@@ -56,7 +56,9 @@
 
 #include <floe/core/error.hpp>
 #include <floe/io/checkpoint.hpp>
+#include <floe/mpi/bond_copies.hpp>
 #include <floe/mpi/communicator.hpp>
+#include <floe/mpi/energy_sum.hpp>
 #include <floe/mpi/halo.hpp>
 #include <floe/mpi/id_order_sum.hpp>
 #include <floe/mpi/parts.hpp>
@@ -71,11 +73,9 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
-#include <numeric>
 #include <span>
 #include <string>
 #include <utility>
@@ -185,31 +185,7 @@ public:
     void set_bond_check(std::size_t every) noexcept { bond_check_every_ = every; }
     /// The comparison of `set_bond_check` now (collective): throws `floe::mpi::error` on every
     /// rank when two ranks' copies of a bond differ in any bit of its history or state.
-    void check_shared_bonds() const {
-        const auto& p = local_.particles();
-        const auto& bs = local_.bonds();
-        constexpr int H = bond_records::H;
-        std::vector<double> mine; // per bond: key, first id, second id, alive, history
-        for (std::size_t b = 0; b < bs.size(); ++b) {
-            mine.insert(mine.end(), {double(bond_key_[b]), double(p.ids()[bs.first()[b]]),
-                                     double(p.ids()[bs.second()[b]]), double(bs.alive()[b])});
-            for (int q = 0; q < H; ++q) mine.push_back(double(bs.history(q)[b]));
-        }
-        const std::vector<double> all = all_gather(mine);
-        constexpr std::size_t w = 4 + std::size_t(H);
-        std::vector<std::size_t> at(all.size() / w);
-        std::iota(at.begin(), at.end(), std::size_t(0));
-        std::stable_sort(at.begin(), at.end(), [&](std::size_t u, std::size_t v) { return all[u * w] < all[v * w]; });
-        for (std::size_t k = 1; k < at.size(); ++k) {
-            const double* a = &all[at[k - 1] * w];
-            const double* b = &all[at[k] * w];
-            if (a[0] != b[0] || std::memcmp(a, b, w * sizeof(double)) == 0) continue;
-            throw error("distributed_simulation: two ranks' copies of bond " + std::to_string(std::uint64_t(a[0])) +
-                        " (particles " + std::to_string(std::uint64_t(a[1])) + " and " +
-                        std::to_string(std::uint64_t(a[2])) + ") differ at step " +
-                        std::to_string(local_.step_count()));
-        }
-    }
+    void check_shared_bonds() const { compare_bond_copies(comm_, local_, bond_key_); }
 
     /// Advances `n` steps on every rank (collective: every rank calls it with the same n).
     /// The step's guard (`simulation::set_guard` of the whole scene) runs over all ranks: when it
@@ -411,7 +387,7 @@ public:
     [[nodiscard]] energy_balance energy()
         requires(sim_type::tracks_energy)
     {
-        return sum_balances(local_.energy());
+        return sum_in_rank_order(comm_, local_.energy());
     }
     /// Restarts the ledger on every rank at the current state (collective).
     void reset_energy()
@@ -463,9 +439,9 @@ private:
         });
         if constexpr (sim_type::tracks_energy) { // the ledger's running sums of all ranks
             auto t = local_.energy_totals();
-            t.balance = sum_balances(t.balance);
-            std::vector<double> power{t.power_prev};
-            t.power_prev = sum_in_rank_order(power)[0];
+            t.balance = sum_in_rank_order(comm_, t.balance);
+            const double power[] = {t.power_prev};
+            t.power_prev = comm_.sum_in_rank_order(power)[0];
             whole.set_energy_totals(t);
         }
         return whole;
@@ -662,31 +638,6 @@ private:
                                                        "moved a quarter of it): give a larger margin")
                                          : std::string(": the parts are not cut again (set_migration(false)); give a "
                                                        "larger margin or let them be cut")));
-    }
-
-    /// `mine` summed over the ranks from zero in rank order, element by element (collective).
-    [[nodiscard]] std::vector<double> sum_in_rank_order(const std::vector<double>& mine) const {
-        const std::vector<double> all = all_gather(mine);
-        std::vector<double> sum(mine.size(), 0.0);
-        for (std::size_t r = 0; r + mine.size() <= all.size() && !mine.empty(); r += mine.size())
-            for (std::size_t k = 0; k < mine.size(); ++k) sum[k] += all[r + k];
-        return sum;
-    }
-    /// Every rank's energy balance summed in rank order (collective).
-    [[nodiscard]] energy_balance sum_balances(const energy_balance& e) const {
-        static_assert(sizeof(energy_balance) == 12 * sizeof(double), "a term of energy_balance is not summed here");
-        const auto terms = [](auto& b) {
-            return std::array{&b.kinetic,  &b.bond_strain,   &b.contact_elastic, &b.gravity_potential,
-                              &b.work_in,  &b.damping,       &b.friction,        &b.breakage,
-                              &b.local_damping, &b.field_stored, &b.field_dissipated, &b.start};
-        };
-        energy_balance in = e, out;
-        std::vector<double> mine;
-        for (const double* v : terms(in)) mine.push_back(*v);
-        const std::vector<double> sum = sum_in_rank_order(mine);
-        std::size_t k = 0;
-        for (double* v : terms(out)) *v = sum[k++];
-        return out;
     }
 
     /// Every rank's `mine`, in rank order (collective).
