@@ -4,16 +4,9 @@
 # (mpi_numbers.sh); only rank 0 prints; a bad option gives one error line and exit code 2.
 #   json_mpi.sh MPIEXEC EXAMPLE WORK_DIR [MPIEXEC_FLAGS...] -- [OPTIONS OF THE RUN]
 set -euo pipefail
-mpiexec="$1"
-example="$2"
-work="$3"
-shift 3
 . "$(dirname "${BASH_SOURCE[0]}")/work_dir.sh"
 . "$(dirname "${BASH_SOURCE[0]}")/mpi_numbers.sh"
-split_flags "$@"
-run+=(--quiet --json)
-enter_work_dir "${work}"
-ranks() { local n="$1"; shift; "${mpiexec}" "${flags[@]}" -n "${n}" "${example}" "$@"; }
+start_mpi_script "$@"
 
 "${example}" "${run[@]}" --threads 1 >one.json
 for n in 2 3; do

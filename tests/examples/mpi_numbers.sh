@@ -15,8 +15,21 @@ same_ledger() { # file, file
         END { exit bad }'
 }
 
-# The scripts' arguments after MPIEXEC, PROGRAM and WORK_DIR: the launcher's flags up to "--"
-# into the array `flags`, the run's options after it into `run`.
+# The scripts' start, from their arguments MPIEXEC PROGRAM WORK_DIR [MPIEXEC_FLAGS...] --
+# [OPTIONS OF THE RUN]: sets `mpiexec`, `example`, `flags` and `run` (with --quiet --json), and
+# enters a fresh WORK_DIR; `ranks N ARGS...` then runs the example on N ranks.
+start_mpi_script() {
+    mpiexec="$1"
+    example="$2"
+    local work="$3"
+    shift 3
+    split_flags "$@"
+    run+=(--quiet --json)
+    enter_work_dir "${work}"
+}
+ranks() { local n="$1"; shift; "${mpiexec}" "${flags[@]}" -n "${n}" "${example}" "$@"; }
+
+# The launcher's flags up to "--" into the array `flags`, the run's options after it into `run`.
 split_flags() {
     flags=()
     run=()

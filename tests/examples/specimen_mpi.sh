@@ -7,17 +7,10 @@
 # numbers; only rank 0 prints; a bad option gives one error line and exit code 2.
 #   specimen_mpi.sh MPIEXEC EXAMPLE WORK_DIR [MPIEXEC_FLAGS...] -- [OPTIONS OF THE RUN]
 set -euo pipefail
-mpiexec="$1"
-example="$2"
-work="$3"
-shift 3
 . "$(dirname "${BASH_SOURCE[0]}")/work_dir.sh"
 . "$(dirname "${BASH_SOURCE[0]}")/mpi_numbers.sh"
-split_flags "$@"
-run+=(--quiet --json)
-enter_work_dir "${work}"
+start_mpi_script "$@"
 
-ranks() { local n="$1"; shift; "${mpiexec}" "${flags[@]}" -n "${n}" "${example}" "$@"; }
 compare() { # what, json, csv (or "")
     [[ $(wc -l <"$2") == 1 ]] || fail "$1 printed more than one line: $(cat "$2")"
     [[ "$(numbers "$2")" == "$(numbers one.json)" ]] ||
