@@ -572,25 +572,10 @@ private:
         const auto counted = ledger_.counted();
         ledger_type::template motion_energy<integrator>(store_, gravity_.value(), forces_valid_, scalar(clock_.dt), e,
                                                         counted);
-        if constexpr (has_bonds) {
-            if (counted.empty()) e.bond_strain = bond_energy();
-            else {
-                double sum = 0.0;
-                const auto& bs = bonds_.store;
-                for (std::size_t b = 0; b < bs.size(); ++b)
-                    if (bs.alive()[b] && ledger_.counts(store_.ids(), bs.first()[b], bs.second()[b]))
-                        sum += bond_energy(b);
-                e.bond_strain = sum;
-            }
-        }
-        if constexpr (has_contacts) {
-            if (counted.empty()) e.contact_elastic = contact_energy();
-            else
-                e.contact_elastic =
-                    contacts_.energy(store_, contact_, [&](std::size_t i, std::size_t j) {
-                        return ledger_.counts(store_.ids(), i, j);
-                    });
-        }
+        const auto pair_counted = [&](std::size_t i, std::size_t j) { return ledger_.counts(store_.ids(), i, j); };
+        (void)pair_counted; // a model without bonds or contacts
+        if constexpr (has_bonds) e.bond_strain = bonds_.energy_where(bond_, pair_counted);
+        if constexpr (has_contacts) e.contact_elastic = contacts_.energy(store_, contact_, pair_counted);
         if constexpr (has_fields) e.field_stored = fields_.energy(store_, gravity_.value(), counted);
     }
     /// Starts the ledger at the current state, the forces and the list brought up to date first.

@@ -71,10 +71,15 @@ public:
     }
     /// Strain energy of the intact bonds, J.
     [[nodiscard]] double energy(const Law& law) const {
+        return energy_where(law, [](std::size_t, std::size_t) { return true; });
+    }
+    /// The same over the intact bonds of particles (i, j) for which `counts(i, j)` is true.
+    template <class Counts>
+    [[nodiscard]] double energy_where(const Law& law, Counts&& counts) const {
         double e = 0.0;
         const auto alive = store.alive();
         for (std::size_t b = 0; b < store.size(); ++b)
-            if (alive[b]) e += energy(law, b);
+            if (alive[b] && counts(std::size_t(store.first()[b]), std::size_t(store.second()[b]))) e += energy(law, b);
         return e;
     }
 
